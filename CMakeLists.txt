@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.18)
+project(robodyn VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROBODYN_BUILD_PYTHON "Build the Python module robodyn._core" OFF)
+option(ROBODYN_BUILD_TESTS "Build the C++ tests" ON)
+option(ROBODYN_BUILD_BENCH "Build the robodyn_bench microbenchmark" ON)
+
+# cmeel packages (pip) install their CMake configs under <site-packages>/cmeel.prefix
+if(DEFINED ENV{ROBODYN_CMEEL_PREFIX})
+  list(APPEND CMAKE_PREFIX_PATH "$ENV{ROBODYN_CMEEL_PREFIX}")
+endif()
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(urdfdom_headers REQUIRED)
+find_package(console_bridge REQUIRED)
+
+include(GNUInstallDirs)
+
+# where things go: a plain install, or inside the Python package (a wheel)
+if(ROBODYN_BUILD_PYTHON)
+  set(ROBODYN_PKG_DIR "robodyn")
+  set(ROBODYN_LIB_DIR "${ROBODYN_PKG_DIR}/lib")
+  set(ROBODYN_BIN_DIR "${ROBODYN_PKG_DIR}/bin")
+  set(ROBODYN_INCLUDE_DIR "${ROBODYN_PKG_DIR}/include")
+  set(ROBODYN_CMAKE_DIR "${ROBODYN_LIB_DIR}/cmake/robodyn")
+else()
+  set(ROBODYN_LIB_DIR "${CMAKE_INSTALL_LIBDIR}")
+  set(ROBODYN_BIN_DIR "${CMAKE_INSTALL_BINDIR}")
+  set(ROBODYN_INCLUDE_DIR "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(ROBODYN_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/robodyn")
+endif()
+
+# ---- the C++ library ----
+add_library(robodyn SHARED
+  cpp/src/model.cpp
+  cpp/src/data.cpp
+  cpp/src/kinematics.cpp
+  cpp/src/rnea.cpp
+  cpp/src/crba.cpp
+  cpp/src/aba.cpp
+  cpp/src/energy.cpp
+  cpp/src/dh.cpp
+  cpp/src/urdf.cpp
+)
+add_library(robodyn::robodyn ALIAS robodyn)
+target_include_directories(robodyn PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${ROBODYN_INCLUDE_DIR}>)
+target_link_libraries(robodyn PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge)
+set_target_properties(robodyn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_compile_options(robodyn PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+
+# installed files find urdfdom (cmeel wheel) relative to themselves
+if(ROBODYN_BUILD_PYTHON)
+  set_target_properties(robodyn PROPERTIES INSTALL_RPATH "$ORIGIN;$ORIGIN/../../cmeel.prefix/lib")
+else()
+  set_target_properties(robodyn PROPERTIES INSTALL_RPATH "$ORIGIN")
+endif()
+
+install(TARGETS robodyn EXPORT robodynTargets
+  LIBRARY DESTINATION ${ROBODYN_LIB_DIR}
+  ARCHIVE DESTINATION ${ROBODYN_LIB_DIR}
+  RUNTIME DESTINATION ${ROBODYN_BIN_DIR})
+install(DIRECTORY cpp/include/robodyn DESTINATION ${ROBODYN_INCLUDE_DIR})
+install(EXPORT robodynTargets NAMESPACE robodyn:: DESTINATION ${ROBODYN_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/robodynConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/robodynConfig.cmake" INSTALL_DESTINATION ${ROBODYN_CMAKE_DIR})
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/robodynConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/robodynConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/robodynConfigVersion.cmake" DESTINATION ${ROBODYN_CMAKE_DIR})
+
+# ---- C++ tests, benchmark, Python module ----
+if(ROBODYN_BUILD_TESTS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/CMakeLists.txt")
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(ROBODYN_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()
+if(ROBODYN_BUILD_PYTHON)
+  add_subdirectory(python/bindings)
+endif()

@@ -1,0 +1,49 @@
+// The workspace of one thread: every buffer any algorithm needs, allocated once.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "robodyn/model.hpp"
+
+namespace robodyn {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+/// `Data data(model)` allocates everything; no algorithm allocates afterwards.
+/// Results live in the fields named after them; algorithms return const references.
+struct Data {
+  explicit Data(const Model& model);
+
+  // kinematics, per body (internal frames)
+  std::vector<Transform> X_up;  // ^i X_parent(i) at the current q
+  std::vector<Matrix3d> oR;     // internal frame axes in base coordinates
+  std::vector<Vector3d> op;     // internal frame origin in base coordinates
+
+  // Newton-Euler, per body
+  std::vector<Vector6d> v, a, f;
+
+  // composite and articulated inertias, per body
+  std::vector<Inertia> Ic;
+  std::vector<Matrix6d> IA;
+  std::vector<Vector6d> pA, U, c_bias;
+  VectorXd D, u;
+
+  // results
+  VectorXd tau;    // rnea
+  VectorXd g;      // gravity_torque
+  VectorXd c;      // coriolis
+  VectorXd nle;    // nonlinear_effects = c + g
+  MatrixXd M;      // crba (full symmetric)
+  VectorXd qdd;    // aba / forward_dynamics
+  Matrix6Xd J;     // jacobian, rows [linear; angular]
+  double kinetic = 0.0, potential = 0.0;
+
+  Eigen::LLT<MatrixXd> llt;  // Cholesky factor of M in forward_dynamics
+};
+
+}  // namespace robodyn

@@ -1,0 +1,113 @@
+// The constant description of a robot: a kinematic tree of bodies, each moved by one
+// revolute or prismatic joint, with fixed links merged into their parents.
+#pragma once
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "robodyn/spatial.hpp"
+
+namespace robodyn {
+
+/// Thrown when a model is built from invalid data (checked at build time).
+class ModelError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+enum class JointType { Revolute, Prismatic };
+
+/// Position, velocity and effort limits of one joint (infinite when unknown).
+struct JointLimits {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  double velocity = std::numeric_limits<double>::infinity();
+  double effort = std::numeric_limits<double>::infinity();
+};
+
+/// Inertial parameters of a body in its own frame: mass, centre of mass, and the
+/// rotational inertia about the centre of mass.
+struct BodyInertia {
+  double mass = 0.0;
+  Vector3d com = Vector3d::Zero();
+  Matrix3d inertia = Matrix3d::Zero();
+};
+
+/// Placement of a child frame in a parent frame: rotation R (child axes in parent
+/// coordinates) and origin p (in parent coordinates).
+struct Placement {
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d p = Vector3d::Zero();
+};
+
+/// A named frame rigidly attached to a body (body = -1: the fixed base).
+/// `placement` is relative to the body frame as the user defined it.
+struct Frame {
+  std::string name;
+  int body = -1;
+  Placement placement;
+};
+
+/// Kinematic tree. Bodies are numbered 0..nbodies()-1 with parent[i] < i (-1: base).
+/// Every joint is re-expressed at build time so that it moves about the local z axis
+/// of its body's internal frame, whose origin lies on the joint axis; `user_frame[i]`
+/// places the body frame the user defined (URDF link frame, DH frame, ...) in it.
+///
+/// Room for the coordinate map q_tree = T q + q_0 of DESIGN.md §3: today T = I and
+/// dof() == tree_dof(); algorithms index the tree by tree coordinates.
+class Model {
+ public:
+  explicit Model(const std::string& base_name = "base");
+
+  /// Adds a body moved by a joint. `parent` names a frame (a body, a merged fixed
+  /// link or the base); `joint_placement` places the joint frame in that frame;
+  /// `axis` is the joint axis in the joint frame; `body_placement` places the body
+  /// frame in the moving joint frame (identity in URDF). `inertia` is given in the body
+  /// frame. Returns the body index.
+  int add_body(const std::string& name, const std::string& parent, const std::string& joint_name,
+               JointType type, const Vector3d& axis, const Placement& joint_placement,
+               const BodyInertia& inertia, const JointLimits& limits = {},
+               const Placement& body_placement = {});
+
+  /// Adds a link welded to `parent`: its inertia is merged into the moving body that
+  /// carries it and it stays reachable as a frame. Returns the frame index.
+  int add_fixed_body(const std::string& name, const std::string& parent, const Placement& placement,
+                     const BodyInertia& inertia);
+
+  /// Adds a massless named frame (a tool point, a sensor).
+  int add_frame(const std::string& name, const std::string& parent, const Placement& placement);
+
+  void set_gravity(const Vector3d& gravity);
+
+  int dof() const { return tree_dof(); }
+  int tree_dof() const { return static_cast<int>(parent.size()); }
+  int nbodies() const { return static_cast<int>(parent.size()); }
+  int frame_id(const std::string& name) const;  // throws ModelError if unknown
+  bool has_frame(const std::string& name) const;
+  double total_mass() const;
+
+  // ---- the tree, one entry per body (read-only for algorithms) ----
+  std::vector<int> parent;
+  std::vector<JointType> joint_type;
+  std::vector<Transform> X_tree;     // ^i X_parent(i) at q = 0, internal frames
+  std::vector<Inertia> I;            // spatial inertia in the internal frame (merged links included)
+  std::vector<Placement> user_frame; // the user's body frame in the internal frame
+  std::vector<std::string> body_names, joint_names;
+  std::vector<Vector3d> joint_axis;  // as given by the user, unit, in the joint frame
+  std::vector<JointLimits> limits;
+  std::vector<Frame> frames;         // frames[0] is the base; then every body and fixed link
+  int end_effector = 0;              // default frame of jacobian(): the last body added, or set by builders
+  Vector3d gravity = Vector3d(0.0, 0.0, -9.81);
+
+ private:
+  Placement internal_placement_(int frame) const;  // frame placement in its body's internal frame
+};
+
+/// Throws ModelError unless the inertial parameters are physical: finite, mass >= 0,
+/// inertia symmetric, positive semi-definite and obeying the triangle inequalities of
+/// principal moments (rods and point masses pass), and zero when the mass is zero.
+void validate_inertia(const std::string& body, const BodyInertia& inertia);
+
+}  // namespace robodyn

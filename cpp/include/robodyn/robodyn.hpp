@@ -1,0 +1,13 @@
+// The whole public C++ API of robodyn.
+#pragma once
+
+#include "robodyn/aba.hpp"
+#include "robodyn/crba.hpp"
+#include "robodyn/data.hpp"
+#include "robodyn/dh.hpp"
+#include "robodyn/energy.hpp"
+#include "robodyn/kinematics.hpp"
+#include "robodyn/model.hpp"
+#include "robodyn/rnea.hpp"
+#include "robodyn/spatial.hpp"
+#include "robodyn/urdf.hpp"

@@ -1,0 +1,87 @@
+#include "robodyn/aba.hpp"
+
+#include <stdexcept>
+
+#include "joint.hpp"
+#include "robodyn/crba.hpp"
+#include "robodyn/rnea.hpp"
+
+namespace robodyn {
+namespace {
+
+// X^T A X for a symmetric 6x6 A and X = ^i X_p = diag(E, E) [1 0; -rx 1], by blocks.
+Matrix6d congruence(const Transform& X, const Matrix6d& A) {
+  const Matrix3d R = skew(X.r);
+  const Matrix3d B11 = X.E.transpose() * A.topLeftCorner<3, 3>() * X.E;
+  const Matrix3d B12 = X.E.transpose() * A.topRightCorner<3, 3>() * X.E;
+  const Matrix3d B22 = X.E.transpose() * A.bottomRightCorner<3, 3>() * X.E;
+  const Matrix3d C21 = B12.transpose() - B22 * R;
+  Matrix6d C;
+  C.topLeftCorner<3, 3>() = B11 - B12 * R + R * C21;
+  C.bottomLeftCorner<3, 3>() = C21;
+  C.topRightCorner<3, 3>() = C21.transpose();
+  C.bottomRightCorner<3, 3>() = B22;
+  return C;
+}
+
+}  // namespace
+
+const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                    const ConstVectorRef& tau) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  detail::check_size(model, tau, "tau");
+  const int n = model.nbodies();
+  // pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
+  for (int i = 0; i < n; ++i) {
+    const int p = model.parent[i];
+    const int k = detail::axis_index(model.joint_type[i]);
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    Vector6d vJ = Vector6d::Zero();
+    vJ[k] = qd[i];
+    data.v[i] = p < 0 ? vJ : Vector6d(X.apply(data.v[p]) + vJ);
+    data.c_bias[i] = cross_motion(data.v[i], vJ);
+    const Inertia& I = model.I[i];
+    data.IA[i] = I.matrix();
+    data.pA[i] = cross_force(data.v[i], I * data.v[i]);
+  }
+  // pass 2: articulated-body inertias and bias forces, tip to base
+  for (int i = n - 1; i >= 0; --i) {
+    const int k = detail::axis_index(model.joint_type[i]);
+    data.U[i] = data.IA[i].col(k);
+    data.D[i] = data.U[i][k];
+    data.u[i] = tau[i] - data.pA[i][k];
+    const int p = model.parent[i];
+    if (p < 0) continue;
+    const Matrix6d Ia = data.IA[i] - data.U[i] * data.U[i].transpose() / data.D[i];
+    const Vector6d pa = data.pA[i] + Ia * data.c_bias[i] + data.U[i] * (data.u[i] / data.D[i]);
+    data.IA[p] += congruence(data.X_up[i], Ia);
+    data.pA[p] += data.X_up[i].apply_transpose(pa);
+  }
+  // pass 3: accelerations, base to tip
+  const Vector6d a0 = detail::base_acceleration(model);
+  for (int i = 0; i < n; ++i) {
+    const int p = model.parent[i];
+    const int k = detail::axis_index(model.joint_type[i]);
+    Vector6d& a = data.a[i];
+    a = data.X_up[i].apply(p < 0 ? a0 : data.a[p]) + data.c_bias[i];
+    data.qdd[i] = (data.u[i] - data.U[i].dot(a)) / data.D[i];
+    a[k] += data.qdd[i];
+  }
+  return data.qdd;
+}
+
+const VectorXd& forward_dynamics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                                 const ConstVectorRef& tau) {
+  detail::check_size(model, tau, "tau");
+  crba(model, data, q);
+  nonlinear_effects(model, data, q, qd);
+  data.llt.compute(data.M);
+  if (data.llt.info() != Eigen::Success)
+    throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+  data.qdd = tau - data.nle;
+  data.llt.solveInPlace(data.qdd);
+  return data.qdd;
+}
+
+}  // namespace robodyn

@@ -1,0 +1,31 @@
+#include "robodyn/data.hpp"
+
+namespace robodyn {
+
+Data::Data(const Model& model) {
+  const int n = model.nbodies();
+  const int N = model.dof();
+  X_up.resize(n);
+  oR.assign(n, Matrix3d::Identity());
+  op.assign(n, Vector3d::Zero());
+  v.assign(n, Vector6d::Zero());
+  a.assign(n, Vector6d::Zero());
+  f.assign(n, Vector6d::Zero());
+  Ic.resize(n);
+  IA.assign(n, Matrix6d::Zero());
+  pA.assign(n, Vector6d::Zero());
+  U.assign(n, Vector6d::Zero());
+  c_bias.assign(n, Vector6d::Zero());
+  D = VectorXd::Zero(n);
+  u = VectorXd::Zero(n);
+  tau = VectorXd::Zero(N);
+  g = VectorXd::Zero(N);
+  c = VectorXd::Zero(N);
+  nle = VectorXd::Zero(N);
+  M = MatrixXd::Zero(N, N);
+  qdd = VectorXd::Zero(N);
+  J = Matrix6Xd::Zero(6, N);
+  llt = Eigen::LLT<MatrixXd>(N);
+}
+
+}  // namespace robodyn

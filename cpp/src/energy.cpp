@@ -1,0 +1,31 @@
+#include "robodyn/energy.hpp"
+
+#include "joint.hpp"
+
+namespace robodyn {
+
+double kinetic_energy(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  double T = 0.0;
+  for (int i = 0; i < model.nbodies(); ++i) {
+    const int p = model.parent[i];
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    Vector6d& v = data.v[i];
+    v = p < 0 ? Vector6d::Zero() : X.apply(data.v[p]);
+    v[detail::axis_index(model.joint_type[i])] += qd[i];
+    T += 0.5 * v.dot(model.I[i] * v);
+  }
+  return data.kinetic = T;
+}
+
+double potential_energy(const Model& model, Data& data, const ConstVectorRef& q) {
+  forward_kinematics(model, data, q);
+  double U = 0.0;
+  // U = -sum_i g^T (m_i p_i + R_i h_i), with m_i p_ci = m_i p_i + R_i h_i
+  for (int i = 0; i < model.nbodies(); ++i)
+    U -= model.gravity.dot(model.I[i].m * data.op[i] + data.oR[i] * model.I[i].h);
+  return data.potential = U;
+}
+
+}  // namespace robodyn

@@ -1,0 +1,48 @@
+// Internal helpers shared by the algorithms: the joint transform and motion subspace.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "robodyn/data.hpp"
+
+namespace robodyn::detail {
+
+/// Index of the joint's motion subspace S in a spatial vector: e_z angular (revolute,
+/// index 2) or e_z linear (prismatic, index 5).
+inline int axis_index(JointType type) { return type == JointType::Revolute ? 2 : 5; }
+
+/// ^i X_parent(i) at joint position qi: the tree placement followed by the joint motion
+/// about (or along) the local z axis.
+inline Transform joint_transform(const Model& model, int i, double qi) {
+  const Transform& T = model.X_tree[i];
+  Transform X;
+  if (model.joint_type[i] == JointType::Revolute) {
+    const double s = std::sin(qi), c = std::cos(qi);
+    X.E.row(0) = c * T.E.row(0) + s * T.E.row(1);
+    X.E.row(1) = c * T.E.row(1) - s * T.E.row(0);
+    X.E.row(2) = T.E.row(2);
+    X.r = T.r;
+  } else {
+    X.E = T.E;
+    X.r = T.r + qi * T.E.row(2).transpose();
+  }
+  return X;
+}
+
+/// The spatial acceleration of the base that stands for gravity: a_0 = [0; -g].
+inline Vector6d base_acceleration(const Model& model) {
+  Vector6d a0;
+  a0 << 0.0, 0.0, 0.0, -model.gravity;
+  return a0;
+}
+
+/// Throws std::invalid_argument unless `x` has the model's number of coordinates.
+inline void check_size(const Model& model, const Eigen::Ref<const VectorXd>& x, const char* name) {
+  if (x.size() != model.dof())
+    throw std::invalid_argument(std::string(name) + " has size " + std::to_string(x.size()) + ", expected " +
+                                std::to_string(model.dof()));
+}
+
+}  // namespace robodyn::detail

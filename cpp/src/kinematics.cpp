@@ -1,0 +1,53 @@
+#include "robodyn/kinematics.hpp"
+
+#include "joint.hpp"
+
+namespace robodyn {
+
+void forward_kinematics(const Model& model, Data& data, const ConstVectorRef& q) {
+  detail::check_size(model, q, "q");
+  for (int i = 0; i < model.nbodies(); ++i) {
+    const int p = model.parent[i];
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    if (p < 0) {
+      data.oR[i] = X.E.transpose();
+      data.op[i] = X.r;
+    } else {
+      data.oR[i] = data.oR[p] * X.E.transpose();
+      data.op[i] = data.op[p] + data.oR[p] * X.r;
+    }
+  }
+}
+
+Placement frame_placement(const Model& model, const Data& data, int frame) {
+  const Frame& f = model.frames.at(frame);
+  if (f.body < 0) return f.placement;
+  const Placement& U = model.user_frame[f.body];
+  const Matrix3d R = data.oR[f.body] * U.R;
+  return {R * f.placement.R, data.op[f.body] + data.oR[f.body] * U.p + R * f.placement.p};
+}
+
+const Matrix6Xd& jacobian(const Model& model, Data& data, const ConstVectorRef& q, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
+    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range");
+  forward_kinematics(model, data, q);
+  const Vector3d p = frame_placement(model, data, frame).p;
+  data.J.setZero();
+  // each joint on the path to the base moves the point about (or along) its z axis
+  for (int j = model.frames[frame].body; j >= 0; j = model.parent[j]) {
+    const Vector3d z = data.oR[j].col(2);
+    if (model.joint_type[j] == JointType::Revolute) {
+      data.J.col(j).head<3>() = z.cross(p - data.op[j]);
+      data.J.col(j).tail<3>() = z;
+    } else {
+      data.J.col(j).head<3>() = z;
+    }
+  }
+  return data.J;
+}
+
+const Matrix6Xd& jacobian(const Model& model, Data& data, const ConstVectorRef& q) {
+  return jacobian(model, data, q, model.end_effector);
+}
+
+}  // namespace robodyn

@@ -1,0 +1,158 @@
+#include "robodyn/model.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+namespace robodyn {
+namespace {
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+// a ∘ b: placement b (given in frame a) expressed in a's parent.
+Placement compose(const Placement& a, const Placement& b) { return {a.R * b.R, a.R * b.p + a.p}; }
+
+void require_finite(const std::string& what, const Eigen::Ref<const Eigen::MatrixXd>& x) {
+  if (!x.allFinite()) throw ModelError(what + " must be finite");
+}
+
+void validate_placement(const std::string& what, const Placement& P) {
+  require_finite(what + " position", P.p);
+  require_finite(what + " rotation", P.R);
+  const double err = (P.R.transpose() * P.R - Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (err > 1e-9 || P.R.determinant() < 0.0)
+    throw ModelError(what + " rotation is not a proper rotation matrix (|R^T R - I| = " + fmt(err) + ")");
+}
+
+// Rotation whose z axis is the unit vector a.
+Matrix3d rotation_z_to(const Vector3d& a) {
+  return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
+}
+
+}  // namespace
+
+void validate_inertia(const std::string& body, const BodyInertia& in) {
+  const std::string who = "body '" + body + "': ";
+  if (!std::isfinite(in.mass)) throw ModelError(who + "mass must be finite, got " + fmt(in.mass));
+  if (in.mass < 0.0) throw ModelError(who + "mass must be non-negative, got " + fmt(in.mass));
+  require_finite(who + "centre of mass", in.com);
+  require_finite(who + "inertia", in.inertia);
+  const Matrix3d& I = in.inertia;
+  const double scale = std::max(1.0, I.cwiseAbs().maxCoeff());
+  const double tol = 1e-9 * scale;
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > tol)
+    throw ModelError(who + "inertia tensor is not symmetric");
+  const Vector3d l = Eigen::SelfAdjointEigenSolver<Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  if (l(0) < -tol)
+    throw ModelError(who + "inertia tensor is not positive semi-definite (smallest eigenvalue " +
+                     fmt(l(0)) + ")");
+  if (l(0) + l(1) < l(2) - tol)
+    throw ModelError(who + "principal moments violate the triangle inequality (" + fmt(l(0)) + " + " +
+                     fmt(l(1)) + " < " + fmt(l(2)) + ")");
+  if (in.mass == 0.0 && l(2) > tol) throw ModelError(who + "a massless body cannot have rotational inertia");
+}
+
+Model::Model(const std::string& base_name) { frames.push_back(Frame{base_name, -1, Placement{}}); }
+
+bool Model::has_frame(const std::string& name) const {
+  for (const Frame& f : frames)
+    if (f.name == name) return true;
+  return false;
+}
+
+int Model::frame_id(const std::string& name) const {
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    if (frames[k].name == name) return static_cast<int>(k);
+  throw ModelError("unknown frame '" + name + "'");
+}
+
+double Model::total_mass() const {
+  double m = 0.0;
+  for (const Inertia& body : I) m += body.m;
+  return m;
+}
+
+void Model::set_gravity(const Vector3d& g) {
+  require_finite("gravity", g);
+  gravity = g;
+}
+
+Placement Model::internal_placement_(int frame) const {
+  const Frame& f = frames[frame];
+  return f.body < 0 ? f.placement : compose(user_frame[f.body], f.placement);
+}
+
+int Model::add_body(const std::string& name, const std::string& parent_name, const std::string& joint_name,
+                    JointType type, const Vector3d& axis, const Placement& joint_placement,
+                    const BodyInertia& inertia, const JointLimits& lim, const Placement& body_placement) {
+  if (name.empty() || has_frame(name)) throw ModelError("body name '" + name + "' is empty or already used");
+  for (const std::string& j : joint_names)
+    if (j == joint_name) throw ModelError("joint name '" + joint_name + "' is already used");
+  const int f = frame_id(parent_name);
+  validate_placement("joint '" + joint_name + "' origin", joint_placement);
+  validate_placement("body '" + name + "' placement", body_placement);
+  validate_inertia(name, inertia);
+  require_finite("joint '" + joint_name + "' axis", axis);
+  if (axis.norm() < 1e-12) throw ModelError("joint '" + joint_name + "' axis is zero");
+  if (std::isnan(lim.lower) || std::isnan(lim.upper) || lim.lower > lim.upper)
+    throw ModelError("joint '" + joint_name + "' limits: lower " + fmt(lim.lower) + " > upper " + fmt(lim.upper));
+  if (!(lim.velocity >= 0.0) || !(lim.effort >= 0.0))
+    throw ModelError("joint '" + joint_name + "' velocity and effort limits must be non-negative");
+
+  // internal frame: the joint frame turned so that its z axis is the joint axis
+  const Vector3d a = axis.normalized();
+  const Matrix3d R_a = rotation_z_to(a);
+  const Placement J = compose(internal_placement_(f), joint_placement);
+  Transform X;
+  X.E = (J.R * R_a).transpose();
+  X.r = J.p;
+
+  // the user's body frame and inertia in the internal frame
+  const Placement U{R_a.transpose() * body_placement.R, R_a.transpose() * body_placement.p};
+  const Vector3d c = U.R * inertia.com + U.p;
+  const Matrix3d Ic = U.R * inertia.inertia * U.R.transpose();
+
+  parent.push_back(frames[f].body);
+  joint_type.push_back(type);
+  X_tree.push_back(X);
+  I.push_back(Inertia::from_com(inertia.mass, c, Ic));
+  user_frame.push_back(U);
+  body_names.push_back(name);
+  joint_names.push_back(joint_name);
+  joint_axis.push_back(a);
+  limits.push_back(lim);
+  const int body = nbodies() - 1;
+  frames.push_back(Frame{name, body, Placement{}});
+  end_effector = static_cast<int>(frames.size()) - 1;
+  return body;
+}
+
+int Model::add_fixed_body(const std::string& name, const std::string& parent_name, const Placement& placement,
+                          const BodyInertia& inertia) {
+  validate_inertia(name, inertia);
+  const int id = add_frame(name, parent_name, placement);
+  const int body = frames[id].body;
+  if (body >= 0 && inertia.mass > 0.0) {
+    // merge: express the link's inertia in the carrying body's internal frame
+    const Placement P = internal_placement_(id);
+    I[body] += Inertia::from_com(inertia.mass, P.R * inertia.com + P.p, P.R * inertia.inertia * P.R.transpose());
+  }
+  return id;
+}
+
+int Model::add_frame(const std::string& name, const std::string& parent_name, const Placement& placement) {
+  if (name.empty() || has_frame(name)) throw ModelError("frame name '" + name + "' is empty or already used");
+  const int f = frame_id(parent_name);
+  validate_placement("frame '" + name + "' placement", placement);
+  frames.push_back(Frame{name, frames[f].body, compose(frames[f].placement, placement)});
+  return static_cast<int>(frames.size()) - 1;
+}
+
+}  // namespace robodyn

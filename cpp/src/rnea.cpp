@@ -1,0 +1,78 @@
+#include "robodyn/rnea.hpp"
+
+#include "joint.hpp"
+
+namespace robodyn {
+namespace {
+
+// Newton-Euler passes writing joint forces into `tau` (RBDA Table 5.1). A null qd or
+// qdd stands for zero; `with_gravity` gives the base the acceleration -g.
+void newton_euler(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
+                  bool with_gravity, VectorXd& tau) {
+  const Vector6d a0 = with_gravity ? detail::base_acceleration(model) : Vector6d::Zero();
+  // forward pass: velocities, accelerations, body forces
+  for (int i = 0; i < model.nbodies(); ++i) {
+    const int p = model.parent[i];
+    const int k = detail::axis_index(model.joint_type[i]);
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    Vector6d& v = data.v[i];
+    Vector6d& a = data.a[i];
+    if (p < 0) {
+      v.setZero();
+      a = X.apply(a0);
+    } else {
+      v = X.apply(data.v[p]);
+      a = X.apply(data.a[p]);
+    }
+    if (qd) {
+      Vector6d vJ = Vector6d::Zero();
+      vJ[k] = qd[i];
+      a += cross_motion(v, vJ);  // v_parent x vJ, since vJ x vJ = 0
+      v[k] += qd[i];
+    }
+    if (qdd) a[k] += qdd[i];
+    const Inertia& I = model.I[i];
+    data.f[i] = I * a;
+    if (qd) data.f[i] += cross_force(v, I * v);
+  }
+  // backward pass: joint torques, forces handed to the parents
+  for (int i = model.nbodies() - 1; i >= 0; --i) {
+    tau[i] = data.f[i][detail::axis_index(model.joint_type[i])];
+    const int p = model.parent[i];
+    if (p >= 0) data.f[p] += data.X_up[i].apply_transpose(data.f[i]);
+  }
+}
+
+}  // namespace
+
+const VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                     const ConstVectorRef& qdd) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  detail::check_size(model, qdd, "qdd");
+  newton_euler(model, data, q, qd.data(), qdd.data(), true, data.tau);
+  return data.tau;
+}
+
+const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVectorRef& q) {
+  detail::check_size(model, q, "q");
+  newton_euler(model, data, q, nullptr, nullptr, true, data.g);
+  return data.g;
+}
+
+const VectorXd& coriolis(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  newton_euler(model, data, q, qd.data(), nullptr, false, data.c);
+  return data.c;
+}
+
+const VectorXd& nonlinear_effects(const Model& model, Data& data, const ConstVectorRef& q,
+                                  const ConstVectorRef& qd) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  newton_euler(model, data, q, qd.data(), nullptr, true, data.nle);
+  return data.nle;
+}
+
+}  // namespace robodyn

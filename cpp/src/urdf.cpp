@@ -1,0 +1,169 @@
+#include "robodyn/urdf.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+
+namespace robodyn::urdf {
+namespace {
+
+// Collects urdfdom's error messages (it reports through console_bridge) so that they
+// reach the user inside the exception instead of stderr.
+class ErrorCapture : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    if (!messages.empty()) messages += "; ";
+    messages += text;
+  }
+  std::string messages;
+};
+
+std::mutex parser_mutex;  // console_bridge's handler is global
+
+::urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
+  std::lock_guard<std::mutex> lock(parser_mutex);
+  ErrorCapture capture;
+  console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+  console_bridge::useOutputHandler(&capture);
+  ::urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = ::urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    capture.messages += std::string(capture.messages.empty() ? "" : "; ") + e.what();
+  }
+  console_bridge::useOutputHandler(previous);
+  if (!model)
+    throw ModelError("malformed URDF: " + (capture.messages.empty() ? std::string("parse failed") : capture.messages));
+  return model;
+}
+
+Placement placement_of(const ::urdf::Pose& pose) {
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  return {q.normalized().toRotationMatrix(), Vector3d(pose.position.x, pose.position.y, pose.position.z)};
+}
+
+// Inertial parameters in the link frame (a link without <inertial> is massless).
+BodyInertia inertia_of(const ::urdf::Link& link) {
+  BodyInertia b;
+  if (!link.inertial) return b;
+  const ::urdf::Inertial& in = *link.inertial;
+  const Placement P = placement_of(in.origin);
+  Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  b.mass = in.mass;
+  b.com = P.p;
+  b.inertia = P.R * I * P.R.transpose();
+  return b;
+}
+
+JointLimits limits_of(const ::urdf::Joint& joint) {
+  JointLimits l;
+  if (joint.limits && joint.type != ::urdf::Joint::CONTINUOUS) {
+    l.lower = joint.limits->lower;
+    l.upper = joint.limits->upper;
+  }
+  if (joint.limits) {
+    if (joint.limits->velocity > 0.0) l.velocity = joint.limits->velocity;
+    if (joint.limits->effort > 0.0) l.effort = joint.limits->effort;
+  }
+  return l;
+}
+
+class Builder {
+ public:
+  Builder(const ::urdf::ModelInterface& urdf, const Options& options) : urdf_(urdf), options_(options) {}
+
+  Model build() {
+    const ::urdf::LinkConstSharedPtr root = options_.root.empty() ? urdf_.getRoot() : urdf_.getLink(options_.root);
+    if (!root) throw ModelError("URDF has no link named '" + options_.root + "' (root)");
+    for (const std::string& name : options_.locked_joints)
+      if (!urdf_.getJoint(name)) throw ModelError("URDF has no joint named '" + name + "' (locked_joints)");
+    model_ = Model(root->name);
+    model_.set_gravity(options_.gravity);
+    if (options_.tip.empty()) {
+      add_subtree(*root);
+    } else {
+      for (const ::urdf::Link* link : chain(*root)) add_link(*link);
+      model_.end_effector = model_.frame_id(options_.tip);
+    }
+    return std::move(model_);
+  }
+
+ private:
+  // links strictly below root on the path to the tip, base to tip
+  std::vector<const ::urdf::Link*> chain(const ::urdf::Link& root) const {
+    const ::urdf::LinkConstSharedPtr tip = urdf_.getLink(options_.tip);
+    if (!tip) throw ModelError("URDF has no link named '" + options_.tip + "' (tip)");
+    std::vector<const ::urdf::Link*> path;
+    for (const ::urdf::Link* l = tip.get(); l != &root; l = l->getParent().get()) {
+      if (!l->getParent()) throw ModelError("link '" + options_.tip + "' is not below link '" + root.name + "'");
+      path.push_back(l);
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  void add_subtree(const ::urdf::Link& link) {
+    for (const ::urdf::LinkSharedPtr& child : link.child_links) {
+      add_link(*child);
+      add_subtree(*child);
+    }
+  }
+
+  // adds `link` through the joint that connects it to its parent link
+  void add_link(const ::urdf::Link& link) {
+    const ::urdf::Joint& joint = *link.parent_joint;
+    const std::string parent = joint.parent_link_name;
+    const Placement origin = placement_of(joint.parent_to_joint_origin_transform);
+    const bool locked = std::find(options_.locked_joints.begin(), options_.locked_joints.end(), joint.name) !=
+                        options_.locked_joints.end();
+    switch (joint.type) {
+      case ::urdf::Joint::REVOLUTE:
+      case ::urdf::Joint::CONTINUOUS:
+      case ::urdf::Joint::PRISMATIC: {
+        if (locked) break;
+        const JointType type = joint.type == ::urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
+        const Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+        model_.add_body(link.name, parent, joint.name, type, axis, origin, inertia_of(link), limits_of(joint));
+        return;
+      }
+      case ::urdf::Joint::FIXED:
+        break;
+      case ::urdf::Joint::FLOATING:
+        throw ModelError("joint '" + joint.name + "' is floating: robodyn models fixed-base robots");
+      case ::urdf::Joint::PLANAR:
+        throw ModelError("joint '" + joint.name + "' is planar: robodyn supports revolute, continuous, prismatic and fixed joints");
+      default:
+        throw ModelError("joint '" + joint.name + "' has an unknown type");
+    }
+    model_.add_fixed_body(link.name, parent, origin, inertia_of(link));
+  }
+
+  const ::urdf::ModelInterface& urdf_;
+  const Options& options_;
+  Model model_;
+};
+
+}  // namespace
+
+Model load_string(const std::string& xml, const Options& options) {
+  const ::urdf::ModelInterfaceSharedPtr urdf = parse(xml);
+  return Builder(*urdf, options).build();
+}
+
+Model load(const std::string& path, const Options& options) {
+  std::ifstream file(path);
+  if (!file) throw ModelError("cannot read URDF file '" + path + "'");
+  std::stringstream xml;
+  xml << file.rdbuf();
+  return load_string(xml.str(), options);
+}
+
+}  // namespace robodyn::urdf
