@@ -56,6 +56,9 @@ target_include_directories(robodyn PUBLIC
 target_link_libraries(robodyn PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge)
 set_target_properties(robodyn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_compile_options(robodyn PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  target_link_options(robodyn PRIVATE -Wl,--no-undefined)
+endif()
 
 # installed files find urdfdom (cmeel wheel) relative to themselves
 if(ROBODYN_BUILD_PYTHON)

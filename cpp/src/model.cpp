@@ -56,7 +56,6 @@ void validate_inertia(const std::string& body, const BodyInertia& in) {
   if (l(0) + l(1) < l(2) - tol)
     throw ModelError(who + "principal moments violate the triangle inequality (" + fmt(l(0)) + " + " +
                      fmt(l(1)) + " < " + fmt(l(2)) + ")");
-  if (in.mass == 0.0 && l(2) > tol) throw ModelError(who + "a massless body cannot have rotational inertia");
 }
 
 Model::Model(const std::string& base_name) { frames.push_back(Frame{base_name, -1, Placement{}}); }

@@ -107,7 +107,7 @@ class Model {
 
 /// Throws ModelError unless the inertial parameters are physical: finite, mass >= 0,
 /// inertia symmetric, positive semi-definite and obeying the triangle inequalities of
-/// principal moments (rods and point masses pass), and zero when the mass is zero.
+/// principal moments (rods, point masses and massless links pass).
 void validate_inertia(const std::string& body, const BodyInertia& inertia);
 
 }  // namespace robodyn
