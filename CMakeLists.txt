@@ -16,6 +16,15 @@ option(ROBODYN_BUILD_BENCH "Build the robodyn_bench microbenchmark" ON)
 if(DEFINED ENV{ROBODYN_CMEEL_PREFIX})
   list(APPEND CMAKE_PREFIX_PATH "$ENV{ROBODYN_CMEEL_PREFIX}")
 endif()
+# a Python build (pip, isolated or not) looks in every site-packages of its interpreter
+if(ROBODYN_BUILD_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -c
+      "import os, sys; print(';'.join(p for p in (os.path.join(s, 'cmeel.prefix') for s in sys.path if s) if os.path.isdir(p)))"
+    OUTPUT_VARIABLE ROBODYN_SITE_CMEEL_PREFIXES OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  list(APPEND CMAKE_PREFIX_PATH ${ROBODYN_SITE_CMEEL_PREFIXES})
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(urdfdom_headers REQUIRED)
@@ -64,7 +73,7 @@ endif()
 if(ROBODYN_BUILD_PYTHON)
   set_target_properties(robodyn PROPERTIES INSTALL_RPATH "$ORIGIN;$ORIGIN/../../cmeel.prefix/lib")
 else()
-  set_target_properties(robodyn PROPERTIES INSTALL_RPATH "$ORIGIN")
+  set_target_properties(robodyn PROPERTIES INSTALL_RPATH "$ORIGIN" INSTALL_RPATH_USE_LINK_PATH TRUE)
 endif()
 
 install(TARGETS robodyn EXPORT robodynTargets

@@ -50,6 +50,9 @@ const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, con
     const int k = detail::axis_index(model.joint_type[i]);
     data.U[i] = data.IA[i].col(k);
     data.D[i] = data.U[i][k];
+    if (!(data.D[i] > 0.0))
+      throw std::domain_error("articulated inertia of joint '" + model.joint_names[i] +
+                              "' is not positive (a massless subtree?)");
     data.u[i] = tau[i] - data.pA[i][k];
     const int p = model.parent[i];
     if (p < 0) continue;

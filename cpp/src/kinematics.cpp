@@ -19,8 +19,18 @@ void forward_kinematics(const Model& model, Data& data, const ConstVectorRef& q)
   }
 }
 
+namespace {
+
+void check_frame(const Model& model, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
+    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range");
+}
+
+}  // namespace
+
 Placement frame_placement(const Model& model, const Data& data, int frame) {
-  const Frame& f = model.frames.at(frame);
+  check_frame(model, frame);
+  const Frame& f = model.frames[frame];
   if (f.body < 0) return f.placement;
   const Placement& U = model.user_frame[f.body];
   const Matrix3d R = data.oR[f.body] * U.R;
@@ -28,8 +38,7 @@ Placement frame_placement(const Model& model, const Data& data, int frame) {
 }
 
 const Matrix6Xd& jacobian(const Model& model, Data& data, const ConstVectorRef& q, int frame) {
-  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
-    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range");
+  check_frame(model, frame);
   forward_kinematics(model, data, q);
   const Vector3d p = frame_placement(model, data, frame).p;
   data.J.setZero();

@@ -90,7 +90,12 @@ class Builder {
     if (options_.tip.empty()) {
       add_subtree(*root);
     } else {
-      for (const ::urdf::Link* link : chain(*root)) add_link(*link);
+      add_fixed_subtree(*root, nullptr);
+      const std::vector<const ::urdf::Link*> path = chain(*root);
+      for (std::size_t k = 0; k < path.size(); ++k) {
+        add_link(*path[k]);
+        add_fixed_subtree(*path[k], k + 1 < path.size() ? path[k + 1] : nullptr);
+      }
       model_.end_effector = model_.frame_id(options_.tip);
     }
     return std::move(model_);
@@ -117,13 +122,28 @@ class Builder {
     }
   }
 
+  bool is_locked(const ::urdf::Joint& joint) const {
+    const std::vector<std::string>& l = options_.locked_joints;
+    return std::find(l.begin(), l.end(), joint.name) != l.end();
+  }
+
+  bool welded(const ::urdf::Joint& joint) const { return joint.type == ::urdf::Joint::FIXED || is_locked(joint); }
+
+  // the links welded to `link` (through fixed joints only) are part of its rigid body
+  void add_fixed_subtree(const ::urdf::Link& link, const ::urdf::Link* next_on_path) {
+    for (const ::urdf::LinkSharedPtr& child : link.child_links) {
+      if (child.get() == next_on_path || !welded(*child->parent_joint)) continue;
+      add_link(*child);
+      add_fixed_subtree(*child, nullptr);
+    }
+  }
+
   // adds `link` through the joint that connects it to its parent link
   void add_link(const ::urdf::Link& link) {
     const ::urdf::Joint& joint = *link.parent_joint;
     const std::string parent = joint.parent_link_name;
     const Placement origin = placement_of(joint.parent_to_joint_origin_transform);
-    const bool locked = std::find(options_.locked_joints.begin(), options_.locked_joints.end(), joint.name) !=
-                        options_.locked_joints.end();
+    const bool locked = is_locked(joint);
     switch (joint.type) {
       case ::urdf::Joint::REVOLUTE:
       case ::urdf::Joint::CONTINUOUS:

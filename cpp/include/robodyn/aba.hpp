@@ -6,6 +6,7 @@
 namespace robodyn {
 
 /// qdd = M^-1 (tau - c - g) by the articulated-body algorithm (RBDA Table 7.1). O(N).
+/// Throws std::domain_error when a joint's articulated inertia is not positive.
 const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                     const ConstVectorRef& tau);
 

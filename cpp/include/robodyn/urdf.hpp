@@ -10,7 +10,8 @@ namespace robodyn::urdf {
 
 struct Options {
   std::string root;  // first link of the extracted chain (empty: the URDF root)
-  std::string tip;   // last link of the extracted chain (empty: the whole tree)
+  std::string tip;   // last link of the extracted chain (empty: the whole tree); the chain keeps
+                     // the links on the path and the links welded to them by fixed joints
   std::vector<std::string> locked_joints;  // moving joints welded at position 0
   Vector3d gravity = Vector3d(0.0, 0.0, -9.81);
 };

@@ -1,0 +1,205 @@
+"""The robodyn command line.
+
+    robodyn inspect <built-in | robot.urdf> [--root R] [--tip T] [--lock J1,J2]
+    robodyn bench [robodyn_bench arguments]       (also the robodyn_bench console script)
+
+``inspect`` prints a robot's joints, masses, and M(q) and g(q) at its home configuration;
+``bench`` runs the compiled microbenchmark installed with the package.
+"""
+
+import argparse
+import inspect
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import _core, models
+from .robot import Robot
+
+ROBOTS_SUBDIR = Path("cmeel.prefix", "share", "example-robot-data", "robots")
+PANDA_FINGERS = "panda_finger_joint1,panda_finger_joint2"
+
+
+class UsageError(Exception):
+    """A bad command line: printed without a traceback, exit status 2."""
+
+
+# ---- inspect ----
+def load_robot(spec, root=None, tip=None, locked_joints=()):
+    """A built-in model by name, or the robot of a URDF file."""
+    if spec in models.names():
+        if root or tip or locked_joints:
+            raise UsageError("--root, --tip and --lock apply to URDF files, not to built-in models")
+        return _build_builtin(spec)
+    if not Path(spec).is_file():
+        raise UsageError(f"'{spec}' is neither a built-in model ({', '.join(models.names())}) nor a URDF file")
+    try:
+        return Robot.from_urdf(Path(spec), root=root, tip=tip, locked_joints=locked_joints)
+    except ValueError as error:
+        raise UsageError(f"{spec}: {error}") from None
+
+
+def _build_builtin(name):
+    builder = getattr(models, name)
+    required = [p.name for p in inspect.signature(builder).parameters.values() if p.default is p.empty]
+    if required:
+        raise UsageError(f"model '{name}' needs {', '.join(required)}: build it in Python, rd.models.{name}(...)")
+    return builder()
+
+
+def home_configuration(lower, upper):
+    """q = 0 where 0 lies within the limits, else the mid-range (the finite bound if one is
+    infinite). Returns (q, moved), moved[i] telling which joints left 0."""
+    inside = (lower <= 0.0) & (upper >= 0.0)
+    low = np.where(np.isfinite(lower), lower, np.where(np.isfinite(upper), upper, 0.0))
+    high = np.where(np.isfinite(upper), upper, low)
+    return np.where(inside, 0.0, 0.5 * (low + high)), ~inside
+
+
+def joint_axes(robot, q):
+    """Joint axes in the base frame at q: the angular (revolute) or linear (prismatic) column
+    of each joint in the Jacobian of the body it moves."""
+    axes = []
+    for i, (body, kind) in enumerate(zip(robot.body_names, robot.joint_types)):
+        column = robot.jacobian(q, frame=body)[:, i]
+        axes.append(column[3:] if kind == "revolute" else column[:3])
+    return np.array(axes)
+
+
+def _num(x):
+    """A number with 6 significant digits, no negative zero."""
+    return f"{x + 0.0:.6g}"
+
+
+def _table(rows, header=None):
+    """Left-aligned first column, right-aligned others, two spaces apart."""
+    rows = ([header] if header else []) + rows
+    widths = [max(len(row[k]) for row in rows) for k in range(len(rows[0]))]
+    lines = []
+    for row in rows:
+        cells = [row[0].ljust(widths[0])] + [cell.rjust(w) for cell, w in zip(row[1:], widths[1:])]
+        lines.append("  " + "  ".join(cells).rstrip())
+    return lines
+
+
+def _matrix(A):
+    """Rows of A; entries below 1e-12 of the largest are shown as 0 (round-off)."""
+    A = np.where(np.abs(A) <= 1e-12 * max(np.abs(A).max(), 1.0), 0.0, A)
+    cells = [[_num(x) for x in row] for row in np.atleast_2d(A)]
+    width = max(len(c) for row in cells for c in row)
+    return ["  [" + "  ".join(c.rjust(width) for c in row) + "]" for row in cells]
+
+
+def _joints(robot, q):
+    limits = robot.limits
+    rows = [[name, kind, "(" + ", ".join(_num(round(a, 12)) for a in axis) + ")", _num(limits.lower[i]),
+             _num(limits.upper[i]), _num(limits.velocity[i]), _num(limits.effort[i])]
+            for i, (name, kind, axis) in enumerate(zip(robot.joint_names, robot.joint_types, joint_axes(robot, q)))]
+    header = ["name", "type", "axis", "lower", "upper", "velocity", "effort"]
+    title = "joints (axis in the base frame at home; limits in rad or m, rad/s or m/s, N m or N)"
+    return [title] + _table(rows, header)
+
+
+def _masses(robot):
+    rows = [[name, _num(m)] for name, m in zip(robot.body_names, robot.masses)] + [["total", _num(robot.total_mass)]]
+    return ["link masses [kg] (fixed links merged)"] + _table(rows)
+
+
+def _home(robot, q, moved):
+    if moved.any():
+        names = ", ".join(np.asarray(robot.joint_names)[moved])
+        line = f"home configuration: q = 0 except the mid-range of the limits for {names} (0 is outside)"
+    else:
+        line = "home configuration: q = 0 (within all joint limits)"
+    return [line, "  q = [" + ", ".join(_num(x) for x in q) + "]"]
+
+
+def _dynamics(robot, q):
+    M = robot.mass_matrix(q)
+    eig = np.linalg.eigvalsh(M)
+    return (["M(q) at home [kg m^2, kg m, kg]"] + _matrix(M)
+            + [f"  eigenvalues in [{_num(eig[0])}, {_num(eig[-1])}], condition number {_num(eig[-1] / eig[0])}", ""]
+            + ["g(q) at home [N m or N]"] + _matrix(robot.gravity_torque(q)[np.newaxis, :]))
+
+
+def summary(robot, label):
+    """The text printed by `robodyn inspect`; `label` names a robot that has no name."""
+    limits = robot.limits
+    q, moved = home_configuration(limits.lower, limits.upper)
+    header = (f"{robot.name or label}: {robot.dof} dof, total mass {_num(robot.total_mass)} kg, "
+              f"gravity ({', '.join(_num(x) for x in robot.gravity)}) m/s^2, end effector '{robot.end_effector}'")
+    sections = [[header], _joints(robot, q), _masses(robot), _home(robot, q, moved), _dynamics(robot, q)]
+    return "\n\n".join("\n".join(lines) for lines in sections)
+
+
+# ---- bench ----
+def bench_executable():
+    """<robodyn package dir>/bin/robodyn_bench, installed beside the compiled module (in an
+    editable install the Python sources live elsewhere)."""
+    return Path(_core.__file__).resolve().parent / "bin" / ("robodyn_bench.exe" if os.name == "nt" else "robodyn_bench")
+
+
+def example_robots_dir():
+    """<site-packages>/cmeel.prefix/share/example-robot-data/robots, or None."""
+    for entry in sys.path:
+        candidate = Path(entry) / ROBOTS_SUBDIR
+        if candidate.is_dir():
+            return candidate
+    return None
+
+
+def bench_arguments(args, robots_dir):
+    """`args` for robodyn_bench; when they name no robot (NAME=PATH or --panda), Panda with its
+    fingers locked and UR5 from example-robot-data go first, if installed."""
+    names_robot = any(a == "--panda" or (not a.startswith("-") and "=" in a) for a in args)
+    if names_robot or robots_dir is None:
+        return list(args)
+    panda = robots_dir / "panda_description" / "urdf" / "panda.urdf"
+    ur5 = robots_dir / "ur_description" / "urdf" / "ur5_robot.urdf"
+    defaults = []
+    if panda.is_file():
+        defaults += ["--lock", PANDA_FINGERS, f"panda={panda}"]
+    if ur5.is_file():
+        defaults += [f"ur5={ur5}"]
+    return defaults + list(args)
+
+
+def bench_main(argv=None):
+    """Replaces this process by robodyn_bench with the arguments passed through."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    exe = bench_executable()
+    if not exe.is_file():
+        print(f"robodyn bench: the benchmark executable is not installed ({exe})", file=sys.stderr)
+        return 2
+    os.execv(exe, [str(exe)] + bench_arguments(args, example_robots_dir()))
+
+
+# ---- entry point ----
+def _parser():
+    parser = argparse.ArgumentParser(prog="robodyn", description="Dynamics of robot manipulators.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="command")
+    show = commands.add_parser("inspect", help="summary of a robot: joints, masses, M(q) and g(q) at home")
+    show.add_argument("robot", help=f"a built-in model ({', '.join(models.names())}) or a URDF file")
+    show.add_argument("--root", help="URDF link where the chain starts (default: the URDF root)")
+    show.add_argument("--tip", help="URDF link where the chain ends (default: the whole tree)")
+    show.add_argument("--lock", default="", metavar="J1,J2", help="URDF joints welded at q = 0")
+    commands.add_parser("bench", add_help=False, help="run robodyn_bench (arguments are passed through)")
+    return parser
+
+
+def main(argv=None):
+    """`robodyn` and `python -m robodyn`; returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["bench"]:
+        return bench_main(argv[1:])
+    args = _parser().parse_args(argv)
+    try:
+        locked = [j for j in args.lock.split(",") if j]
+        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=locked)
+    except UsageError as error:
+        print(f"robodyn inspect: {error}", file=sys.stderr)
+        return 2
+    print(summary(robot, args.robot))
+    return 0

@@ -1,0 +1,103 @@
+// Identities between the algorithms on seeded random trees (serial and branched, N = 1..30,
+// mixed revolute/prismatic joints, random axes, placements and inertias).
+#include <Eigen/Eigenvalues>
+
+#include "check.hpp"
+#include "models.hpp"
+
+namespace {
+
+using namespace robodyn_test;
+
+constexpr double tol = 1e-10;     // between algorithms
+constexpr double h = 1e-5;        // central-difference step
+constexpr double fd_tol = 1e-8;   // against central differences
+
+// CRBA column i = rnea(q, 0, e_i) - g(q); rnea = M qdd + c + g; nle = c + g.
+void check_inverse_dynamics(const Model& model, Data& data, const VectorXd& q, const VectorXd& qd,
+                            const VectorXd& qdd) {
+  const int N = model.dof();
+  const MatrixXd M = crba(model, data, q);
+  const VectorXd g = gravity_torque(model, data, q);
+  const VectorXd c = coriolis(model, data, q, qd);
+  for (int i = 0; i < N; ++i)
+    CHECK_NEAR(rnea(model, data, q, VectorXd::Zero(N), VectorXd::Unit(N, i)) - g, M.col(i), tol);
+  CHECK_NEAR(nonlinear_effects(model, data, q, qd), c + g, tol);
+  CHECK_NEAR(rnea(model, data, q, qd, qdd), M * qdd + c + g, tol);
+}
+
+// M symmetric positive definite; T = 1/2 qd^T M qd.
+void check_mass_matrix(const Model& model, Data& data, const VectorXd& q, const VectorXd& qd) {
+  const MatrixXd M = crba(model, data, q);
+  CHECK(M == M.transpose());
+  CHECK(Eigen::SelfAdjointEigenSolver<MatrixXd>(M).eigenvalues().minCoeff() > 0.0);
+  CHECK_NEAR(kinetic_energy(model, data, q, qd), 0.5 * qd.dot(M * qd), tol);
+}
+
+// rnea(q, qd, aba(q, qd, tau)) = tau; aba = forward_dynamics.
+void check_forward_dynamics(const Model& model, Data& data, const VectorXd& q, const VectorXd& qd,
+                            const VectorXd& tau) {
+  const VectorXd qdd = aba(model, data, q, qd, tau);
+  CHECK_NEAR(rnea(model, data, q, qd, qdd), tau, tol);
+  CHECK_NEAR(forward_dynamics(model, data, q, qd, tau), qdd, tol);
+}
+
+// The angular velocity that turns R_minus into R_plus in time 2h: log(R_plus R_minus^T) / 2h.
+Vector3d angular_rate(const Matrix3d& R_plus, const Matrix3d& R_minus) {
+  const Eigen::AngleAxisd w(R_plus * R_minus.transpose());
+  return w.angle() * w.axis() / (2.0 * h);
+}
+
+// Each Jacobian column against central differences of frame_placement along e_i.
+void check_jacobians(const Model& model, Data& data, const VectorXd& q) {
+  const int N = model.dof();
+  for (int frame = 0; frame < static_cast<int>(model.frames.size()); ++frame) {
+    const Matrix6Xd J = jacobian(model, data, q, frame);
+    Matrix6Xd J_fd(6, N);
+    for (int i = 0; i < N; ++i) {
+      forward_kinematics(model, data, q + h * VectorXd::Unit(N, i));
+      const Placement plus = frame_placement(model, data, frame);
+      forward_kinematics(model, data, q - h * VectorXd::Unit(N, i));
+      const Placement minus = frame_placement(model, data, frame);
+      J_fd.col(i) << (plus.p - minus.p) / (2.0 * h), angular_rate(plus.R, minus.R);
+    }
+    CHECK_NEAR(J, J_fd, fd_tol);
+  }
+  CHECK(jacobian(model, data, q) == jacobian(model, data, q, model.end_effector));
+}
+
+// g(q) = dU/dq by central differences.
+void check_potential_gradient(const Model& model, Data& data, const VectorXd& q) {
+  const int N = model.dof();
+  VectorXd dU(N);
+  for (int i = 0; i < N; ++i)
+    dU[i] = (potential_energy(model, data, q + h * VectorXd::Unit(N, i)) -
+             potential_energy(model, data, q - h * VectorXd::Unit(N, i))) / (2.0 * h);
+  CHECK_NEAR(gravity_torque(model, data, q), dU, fd_tol);
+}
+
+void check_tree(int N, bool branched) {
+  const unsigned seed = 2 * N + branched;
+  const Model model = random_tree(N, branched, seed);
+  Data data(model);
+  Rng rng(seed + 1000);
+  for (int trial = 0; trial < 3; ++trial) {
+    const VectorXd q = random_vector(rng, N, pi), qd = random_vector(rng, N, 2.0),
+                   qdd = random_vector(rng, N, 2.0), tau = random_vector(rng, N, 10.0);
+    check_inverse_dynamics(model, data, q, qd, qdd);
+    check_mass_matrix(model, data, q, qd);
+    check_forward_dynamics(model, data, q, qd, tau);
+    check_jacobians(model, data, q);
+    check_potential_gradient(model, data, q);
+  }
+}
+
+}  // namespace
+
+int main() {
+  for (int N = 1; N <= 30; ++N) {
+    check_tree(N, false);
+    check_tree(N, true);
+  }
+  return exit_code();
+}
