@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 
 namespace robodyn {
 namespace {
@@ -31,9 +30,15 @@ void validate_placement(const std::string& what, const Placement& P) {
     throw ModelError(what + " rotation is not a proper rotation matrix (|R^T R - I| = " + fmt(err) + ")");
 }
 
-// Rotation whose z axis is the unit vector a.
+// A rotation whose z axis is the unit vector a: x is the coordinate axis least aligned
+// with a, made orthogonal to it (well conditioned for every a).
 Matrix3d rotation_z_to(const Vector3d& a) {
-  return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
+  int k;
+  a.cwiseAbs().minCoeff(&k);
+  const Vector3d x = (Vector3d::Unit(k) - a[k] * a).normalized();
+  Matrix3d R;
+  R << x, a.cross(x), a;
+  return R;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -83,6 +84,7 @@ class Builder {
   Model build() {
     const ::urdf::LinkConstSharedPtr root = options_.root.empty() ? urdf_.getRoot() : urdf_.getLink(options_.root);
     if (!root) throw ModelError("URDF has no link named '" + options_.root + "' (root)");
+    check_single_parents();
     for (const std::string& name : options_.locked_joints)
       if (!urdf_.getJoint(name)) throw ModelError("URDF has no joint named '" + name + "' (locked_joints)");
     model_ = Model(root->name);
@@ -102,6 +104,17 @@ class Builder {
   }
 
  private:
+  // a tree gives every link at most one parent joint
+  void check_single_parents() const {
+    std::map<std::string, std::string> parent_joint;
+    for (const auto& [name, joint] : urdf_.joints_) {
+      const auto [it, inserted] = parent_joint.emplace(joint->child_link_name, name);
+      if (!inserted)
+        throw ModelError("link '" + joint->child_link_name + "' has two parent joints '" + it->second + "' and '" +
+                         name + "' (closed loops are not a tree)");
+    }
+  }
+
   // links strictly below root on the path to the tip, base to tip
   std::vector<const ::urdf::Link*> chain(const ::urdf::Link& root) const {
     const ::urdf::LinkConstSharedPtr tip = urdf_.getLink(options_.tip);
