@@ -92,8 +92,8 @@ class Builder {
     if (options_.tip.empty()) {
       add_subtree(*root);
     } else {
-      add_fixed_subtree(*root, nullptr);
       const std::vector<const ::urdf::Link*> path = chain(*root);
+      add_fixed_subtree(*root, path.empty() ? nullptr : path.front());
       for (std::size_t k = 0; k < path.size(); ++k) {
         add_link(*path[k]);
         add_fixed_subtree(*path[k], k + 1 < path.size() ? path[k + 1] : nullptr);

@@ -1,0 +1,17 @@
+# robodyn._core, installed next to the Python package, linked to robodyn/lib/librobodyn.so
+find_package(pybind11 3 CONFIG REQUIRED)
+
+pybind11_add_module(_core
+  module.cpp
+  bind_model.cpp
+  bind_builders.cpp
+  bind_dynamics.cpp
+  bind_kinematics.cpp
+)
+target_link_libraries(_core PRIVATE robodyn::robodyn)
+target_compile_definitions(_core PRIVATE ROBODYN_VERSION=${PROJECT_VERSION})
+target_compile_options(_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+# found at run time relative to the extension: robodyn/lib and the cmeel packages' libraries
+set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN/lib;$ORIGIN/../cmeel.prefix/lib")
+
+install(TARGETS _core LIBRARY DESTINATION ${ROBODYN_PKG_DIR})

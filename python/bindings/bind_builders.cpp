@@ -1,0 +1,59 @@
+// Models from URDF (robodyn::urdf) and from Denavit-Hartenberg tables (robodyn::dh).
+#include <pybind11/native_enum.h>
+#include <pybind11/stl.h>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace robodyn::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+urdf::Options urdf_options(const std::string& root, const std::string& tip,
+                           const std::vector<std::string>& locked_joints, const Array& gravity) {
+  return {root, tip, locked_joints, fixed_arg<3, 1>(gravity, "gravity")};
+}
+
+}  // namespace
+
+void bind_builders(py::module_& m) {
+  m.def(
+      "urdf_load",
+      [](const std::string& path, const std::string& root, const std::string& tip,
+         const std::vector<std::string>& locked_joints, const Array& gravity) {
+        return urdf::load(path, urdf_options(root, tip, locked_joints, gravity));
+      },
+      "path"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a,
+      "A fixed-base model from a URDF file; `root`/`tip` (empty: the whole tree) extract a chain, "
+      "`locked_joints` are welded at position 0.");
+  m.def(
+      "urdf_load_string",
+      [](const std::string& xml, const std::string& root, const std::string& tip,
+         const std::vector<std::string>& locked_joints, const Array& gravity) {
+        return urdf::load_string(xml, urdf_options(root, tip, locked_joints, gravity));
+      },
+      "xml"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "The same as urdf_load from URDF XML text.");
+
+  py::native_enum<dh::Convention>(m, "DHConvention", "enum.Enum",
+                                  "Standard (frame i at the far end of link i) or Modified (Craig).")
+      .value("Standard", dh::Convention::Standard)
+      .value("Modified", dh::Convention::Modified)
+      .finalize();
+
+  py::class_<dh::Row>(m, "DHRow", "One DH row: a, alpha, d, theta (offset), joint type, inertia, limits.")
+      .def(py::init([](double a, double alpha, double d, double theta, JointType type, const BodyInertia& inertia,
+                       const JointLimits& limits) { return dh::Row{a, alpha, d, theta, type, inertia, limits}; }),
+           "a"_a, "alpha"_a, "d"_a, "theta"_a, "type"_a, "inertia"_a, "limits"_a);
+
+  m.def(
+      "dh_build",
+      [](const std::vector<dh::Row>& rows, dh::Convention convention, const Array& gravity) {
+        return dh::build(rows, convention, fixed_arg<3, 1>(gravity, "gravity"));
+      },
+      "rows"_a, "convention"_a, "gravity"_a,
+      "A serial chain from DH rows: bodies link1..linkN, joints joint1..jointN.");
+}
+
+}  // namespace robodyn::python

@@ -1,0 +1,33 @@
+"""robodyn: dynamic models of robot manipulators.
+
+    M(q) qdd + c(q, qd) + g(q) = tau
+
+The C++ core (robodyn._core) evaluates the model; Robot is its Python face. Submodules
+(robodyn.models, robodyn.cli, ...) are imported on first use: ``rd.models.puma560()``.
+"""
+
+import importlib
+from pathlib import Path
+
+from . import _core
+from .robot import Robot
+
+__version__: str = _core.__version__
+__all__ = ["Robot", "__version__", "cmake_prefix"]
+
+
+def cmake_prefix() -> str:
+    """The prefix to add to CMAKE_PREFIX_PATH for find_package(robodyn): the installed package
+    directory, which holds lib/cmake/robodyn, lib/librobodyn.so and include/robodyn."""
+    return str(Path(_core.__file__).resolve().parent)
+
+
+def __getattr__(name: str):
+    """Imports the submodule `name` (models, cli, ...) on first access."""
+    if not name.startswith("_"):
+        try:
+            return importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as error:
+            if error.name != f"{__name__}.{name}":
+                raise
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
