@@ -88,6 +88,7 @@ class Builder {
     for (const std::string& name : options_.locked_joints)
       if (!urdf_.getJoint(name)) throw ModelError("URDF has no joint named '" + name + "' (locked_joints)");
     model_ = Model(root->name);
+    model_.name = urdf_.getName();
     model_.set_gravity(options_.gravity);
     if (options_.tip.empty()) {
       add_subtree(*root);

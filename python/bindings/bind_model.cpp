@@ -77,6 +77,7 @@ void bind_model_class(py::module_& m) {
           [](Model& model, const Array& g) { model.set_gravity(fixed_arg<3, 1>(g, "gravity")); },
           "Gravity (3,) in the base frame.")
       .def_property_readonly("dof", &Model::dof, "Number of independent coordinates N.")
+      .def_readwrite("name", &Model::name, "The robot's name (URDF <robot name>), may be empty.")
       .def_readonly("body_names", &Model::body_names)
       .def_readonly("joint_names", &Model::joint_names)
       .def_readonly("joint_types", &Model::joint_type)

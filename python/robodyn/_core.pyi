@@ -123,6 +123,14 @@ class Model:
         """
         Body masses (nbodies,), merged fixed links included.
         """
+    @property
+    def name(self) -> str:
+        """
+        The robot's name (URDF <robot name>), may be empty.
+        """
+    @name.setter
+    def name(self, arg0: str) -> None:
+        ...
 class Data:
     """
     Workspace of one thread for a model: every buffer, allocated once.

@@ -90,7 +90,15 @@ class Robot:
     def _attach(self, model: _core.Model) -> None:
         self._model = model
         self._data: Optional[_core.Data] = None
-        self.name = ""
+
+    @property
+    def name(self) -> str:
+        """The robot's name: the URDF <robot name>, the built-in model's name, or ""."""
+        return self._model.name
+
+    @name.setter
+    def name(self, value: str) -> None:
+        self._model.name = str(value)
 
     def _workspace(self) -> _core.Data:
         """The workspace of single-sample calls, built on first use after each model change."""

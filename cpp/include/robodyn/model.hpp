@@ -100,6 +100,7 @@ class Model {
   std::vector<Frame> frames;         // frames[0] is the base; then every body and fixed link
   int end_effector = 0;              // default frame of jacobian(): the last body added, or set by builders
   Vector3d gravity = Vector3d(0.0, 0.0, -9.81);
+  std::string name;                  // the robot's name (URDF <robot name>), may be empty
 
  private:
   Placement internal_placement_(int frame) const;  // frame placement in its body's internal frame
