@@ -91,11 +91,11 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/robodynConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/robodynConfigVersion.cmake" DESTINATION ${ROBODYN_CMAKE_DIR})
 
 # ---- C++ tests, benchmark, Python module ----
-if(ROBODYN_BUILD_TESTS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/CMakeLists.txt")
+if(ROBODYN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)
 endif()
-if(ROBODYN_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+if(ROBODYN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(ROBODYN_BUILD_PYTHON)

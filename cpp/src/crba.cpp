@@ -16,10 +16,9 @@ const MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q) {
     const int p = model.parent[i];
     if (p >= 0) data.Ic[p] += data.Ic[i].transformed_by_transpose(data.X_up[i]);
     // F = Ic_i S_i, carried down the path to the base: M_ij = S_j^T F
-    Vector6d S = Vector6d::Zero();
-    S[detail::axis_index(model.joint_type[i])] = 1.0;
-    Vector6d F = data.Ic[i] * S;
-    data.M(i, i) = F[detail::axis_index(model.joint_type[i])];
+    const int k = detail::axis_index(model.joint_type[i]);
+    Vector6d F = data.Ic[i].column(k);
+    data.M(i, i) = F[k];
     for (int j = i; model.parent[j] >= 0;) {
       F = data.X_up[j].apply_transpose(F);
       j = model.parent[j];

@@ -150,9 +150,13 @@ def example_robots_dir():
     return None
 
 
+BENCH_CHAINS = "2,7,15,30,60"  # robodyn_bench's default random chains
+
+
 def bench_arguments(args, robots_dir):
     """`args` for robodyn_bench; when they name no robot (NAME=PATH or --panda), Panda with its
-    fingers locked and UR5 from example-robot-data go first, if installed."""
+    fingers locked and UR5 from example-robot-data go first, if installed, followed by the
+    benchmark's random chains."""
     names_robot = any(a == "--panda" or (not a.startswith("-") and "=" in a) for a in args)
     if names_robot or robots_dir is None:
         return list(args)
@@ -163,6 +167,8 @@ def bench_arguments(args, robots_dir):
         defaults += ["--lock", PANDA_FINGERS, f"panda={panda}"]
     if ur5.is_file():
         defaults += [f"ur5={ur5}"]
+    if defaults and "--chains" not in args:
+        defaults += ["--chains", BENCH_CHAINS]
     return defaults + list(args)
 
 

@@ -196,12 +196,14 @@ def fake_robots_dir(tmp_path):
     return tmp_path
 
 
-def test_bench_adds_panda_and_ur5_when_no_robot_is_named(tmp_path):
+def test_bench_adds_panda_ur5_and_the_chains_when_no_robot_is_named(tmp_path):
     robots = fake_robots_dir(tmp_path)
     panda, ur5 = robots / "panda_description/urdf/panda.urdf", robots / "ur_description/urdf/ur5_robot.urdf"
-    expected = ["--lock", "panda_finger_joint1,panda_finger_joint2", f"panda={panda}", f"ur5={ur5}"]
+    robots_args = ["--lock", "panda_finger_joint1,panda_finger_joint2", f"panda={panda}", f"ur5={ur5}"]
+    expected = robots_args + ["--chains", "2,7,15,30,60"]
     assert cli.bench_arguments([], robots) == expected
     assert cli.bench_arguments(["--json", "--reps", "50"], robots) == expected + ["--json", "--reps", "50"]
+    assert cli.bench_arguments(["--chains", "3"], robots) == robots_args + ["--chains", "3"]
 
 
 def test_bench_passes_named_robots_through(tmp_path):

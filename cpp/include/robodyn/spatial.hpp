@@ -95,6 +95,19 @@ struct Inertia {
     return out;
   }
 
+  /// I e_k: the k-th column of the 6x6 matrix, the momentum of a unit motion along axis k.
+  Vector6d column(int k) const {
+    Vector6d out;
+    if (k < 3) {
+      out.head<3>() = I.col(k);
+      out.tail<3>() = -h.cross(Vector3d::Unit(k));
+    } else {
+      out.head<3>() = h.cross(Vector3d::Unit(k - 3));
+      out.tail<3>() = m * Vector3d::Unit(k - 3);
+    }
+    return out;
+  }
+
   Inertia& operator+=(const Inertia& other) {
     m += other.m;
     h += other.h;
@@ -106,8 +119,10 @@ struct Inertia {
   Inertia transformed_by_transpose(const Transform& X) const {
     const Vector3d Eh = X.E.transpose() * h;
     const Vector3d h_a = Eh + m * X.r;
-    const Matrix3d R = skew(X.r);
-    return Inertia{m, h_a, X.E.transpose() * I * X.E - skew(Eh) * R - R * skew(h_a)};
+    // -skew(Eh) skew(r) - skew(r) skew(h_a), by skew(a) skew(b) = b a^T - (a . b) 1
+    Matrix3d I_a = X.E.transpose() * I * X.E - X.r * Eh.transpose() - h_a * X.r.transpose();
+    I_a.diagonal().array() += X.r.dot(Eh + h_a);
+    return Inertia{m, h_a, I_a};
   }
 
   /// The 6x6 matrix [I hx; -hx m 1].
