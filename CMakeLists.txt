@@ -55,6 +55,7 @@ add_library(robodyn SHARED
   cpp/src/crba.cpp
   cpp/src/aba.cpp
   cpp/src/energy.cpp
+  cpp/src/friction.cpp
   cpp/src/dh.cpp
   cpp/src/urdf.cpp
 )

@@ -4,6 +4,7 @@
 
 #include "joint.hpp"
 #include "robodyn/crba.hpp"
+#include "robodyn/friction.hpp"
 #include "robodyn/rnea.hpp"
 
 namespace robodyn {
@@ -31,7 +32,10 @@ const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, con
   detail::check_size(model, q, "q");
   detail::check_size(model, qd, "qd");
   detail::check_size(model, tau, "tau");
+  if (!model.is_tree())
+    throw std::invalid_argument("aba needs a tree without coordinate map and a diagonal B_m; use forward_dynamics");
   const int n = model.nbodies();
+  const VectorXd* tau_f = model.has_friction() ? &friction_torque(model, data, qd) : nullptr;
   // pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
@@ -49,11 +53,11 @@ const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, con
   for (int i = n - 1; i >= 0; --i) {
     const int k = detail::axis_index(model.joint_type[i]);
     data.U[i] = data.IA[i].col(k);
-    data.D[i] = data.U[i][k];
+    data.D[i] = data.U[i][k] + (model.has_motors() ? model.B_m(i, i) : 0.0);  // armature
     if (!(data.D[i] > 0.0))
       throw std::domain_error("articulated inertia of joint '" + model.joint_names[i] +
                               "' is not positive (a massless subtree?)");
-    data.u[i] = tau[i] - data.pA[i][k];
+    data.u[i] = tau[i] - data.pA[i][k] - (tau_f ? (*tau_f)[i] : 0.0);
     const int p = model.parent[i];
     if (p < 0) continue;
     const Matrix6d Ia = data.IA[i] - data.U[i] * data.U[i].transpose() / data.D[i];
@@ -83,6 +87,7 @@ const VectorXd& forward_dynamics(const Model& model, Data& data, const ConstVect
   if (data.llt.info() != Eigen::Success)
     throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
   data.qdd = tau - data.nle;
+  if (model.has_friction()) data.qdd -= friction_torque(model, data, qd);
   data.llt.solveInPlace(data.qdd);
   return data.qdd;
 }

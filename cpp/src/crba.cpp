@@ -3,9 +3,10 @@
 #include "joint.hpp"
 
 namespace robodyn {
+namespace {
 
-const MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q) {
-  detail::check_size(model, q, "q");
+// the tree's joint-space inertia matrix into M (tree_dof x tree_dof), RBDA Table 6.2
+void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M) {
   const int n = model.nbodies();
   for (int i = 0; i < n; ++i) {
     data.X_up[i] = detail::joint_transform(model, i, q[i]);
@@ -18,13 +19,29 @@ const MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q) {
     // F = Ic_i S_i, carried down the path to the base: M_ij = S_j^T F
     const int k = detail::axis_index(model.joint_type[i]);
     Vector6d F = data.Ic[i].column(k);
-    data.M(i, i) = F[k];
+    M(i, i) = F[k];
     for (int j = i; model.parent[j] >= 0;) {
       F = data.X_up[j].apply_transpose(F);
       j = model.parent[j];
-      data.M(i, j) = data.M(j, i) = F[detail::axis_index(model.joint_type[j])];
+      M(i, j) = M(j, i) = F[detail::axis_index(model.joint_type[j])];
     }
   }
+}
+
+}  // namespace
+
+const MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q) {
+  detail::check_size(model, q, "q");
+  const detail::TreeState s = detail::to_tree(model, data, q, nullptr, nullptr);
+  if (model.has_coordinate_map()) {
+    // M = T^T M_tree T
+    tree_crba(model, data, s.q, data.M_tree);
+    data.MT.noalias() = data.M_tree * model.T;
+    data.M.noalias() = model.T.transpose() * data.MT;
+  } else {
+    tree_crba(model, data, s.q, data.M);
+  }
+  if (model.has_motors()) data.M += model.B_m;
   return data.M;
 }
 

@@ -25,7 +25,17 @@ Data::Data(const Model& model) {
   M = MatrixXd::Zero(N, N);
   qdd = VectorXd::Zero(N);
   J = Matrix6Xd::Zero(6, N);
+  tau_f = VectorXd::Zero(N);
+  zdot = VectorXd::Zero(N);
   llt = Eigen::LLT<MatrixXd>(N);
+  q_tree = VectorXd::Zero(n);
+  qd_tree = VectorXd::Zero(n);
+  qdd_tree = VectorXd::Zero(n);
+  tau_tree = VectorXd::Zero(n);
+  tmp = VectorXd::Zero(N);
+  M_tree = MatrixXd::Zero(n, n);
+  MT = MatrixXd::Zero(n, N);
+  J_tree = Matrix6Xd::Zero(6, n);
 }
 
 }  // namespace robodyn

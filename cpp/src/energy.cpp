@@ -7,14 +7,20 @@ namespace robodyn {
 double kinetic_energy(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
   detail::check_size(model, q, "q");
   detail::check_size(model, qd, "qd");
+  const detail::TreeState s = detail::to_tree(model, data, q, qd.data(), nullptr);
   double T = 0.0;
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, s.q[i]);
     Vector6d& v = data.v[i];
     v = p < 0 ? Vector6d::Zero() : X.apply(data.v[p]);
-    v[detail::axis_index(model.joint_type[i])] += qd[i];
+    v[detail::axis_index(model.joint_type[i])] += s.qd[i];
     T += 0.5 * v.dot(model.I[i] * v);
+  }
+  // the rotors' spin: 1/2 qd^T B_m qd
+  if (model.has_motors()) {
+    data.tmp.noalias() = model.B_m * qd;
+    T += 0.5 * qd.dot(data.tmp);
   }
   return data.kinetic = T;
 }

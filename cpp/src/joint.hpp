@@ -45,4 +45,30 @@ inline void check_size(const Model& model, const Eigen::Ref<const VectorXd>& x, 
                                 std::to_string(model.dof()));
 }
 
+/// Joint positions, velocities and accelerations of the tree (null: zero).
+struct TreeState {
+  const double* q;
+  const double* qd;
+  const double* qdd;
+};
+
+/// The tree coordinates of (q, qd, qdd): the inputs themselves without a coordinate map,
+/// else T q + q0, T qd, T qdd in data's buffers.
+inline TreeState to_tree(const Model& model, Data& data, const Eigen::Ref<const VectorXd>& q, const double* qd,
+                         const double* qdd) {
+  if (!model.has_coordinate_map()) return {q.data(), qd, qdd};
+  const int N = model.dof();
+  data.q_tree.noalias() = model.T * q;
+  data.q_tree += model.q0;
+  if (qd) {
+    data.qd_tree.noalias() = model.T * Eigen::Map<const VectorXd>(qd, N);
+    qd = data.qd_tree.data();
+  }
+  if (qdd) {
+    data.qdd_tree.noalias() = model.T * Eigen::Map<const VectorXd>(qdd, N);
+    qdd = data.qdd_tree.data();
+  }
+  return {data.q_tree.data(), qd, qdd};
+}
+
 }  // namespace robodyn::detail

@@ -6,9 +6,10 @@ namespace robodyn {
 
 void forward_kinematics(const Model& model, Data& data, const ConstVectorRef& q) {
   detail::check_size(model, q, "q");
+  const double* q_tree = detail::to_tree(model, data, q, nullptr, nullptr).q;
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q_tree[i]);
     if (p < 0) {
       data.oR[i] = X.E.transpose();
       data.op[i] = X.r;
@@ -41,17 +42,19 @@ const Matrix6Xd& jacobian(const Model& model, Data& data, const ConstVectorRef& 
   check_frame(model, frame);
   forward_kinematics(model, data, q);
   const Vector3d p = frame_placement(model, data, frame).p;
-  data.J.setZero();
+  Matrix6Xd& J = model.has_coordinate_map() ? data.J_tree : data.J;
+  J.setZero();
   // each joint on the path to the base moves the point about (or along) its z axis
   for (int j = model.frames[frame].body; j >= 0; j = model.parent[j]) {
     const Vector3d z = data.oR[j].col(2);
     if (model.joint_type[j] == JointType::Revolute) {
-      data.J.col(j).head<3>() = z.cross(p - data.op[j]);
-      data.J.col(j).tail<3>() = z;
+      J.col(j).head<3>() = z.cross(p - data.op[j]);
+      J.col(j).tail<3>() = z;
     } else {
-      data.J.col(j).head<3>() = z;
+      J.col(j).head<3>() = z;
     }
   }
+  if (model.has_coordinate_map()) data.J.noalias() = data.J_tree * model.T;  // J = J_tree T
   return data.J;
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 namespace robodyn {
 namespace {
@@ -96,6 +97,8 @@ Placement Model::internal_placement_(int frame) const {
 int Model::add_body(const std::string& name, const std::string& parent_name, const std::string& joint_name,
                     JointType type, const Vector3d& axis, const Placement& joint_placement,
                     const BodyInertia& inertia, const JointLimits& lim, const Placement& body_placement) {
+  if (has_coordinate_map() || has_motors() || has_friction())
+    throw ModelError("body '" + name + "': add every body before the coordinate map, motors and friction");
   if (name.empty() || has_frame(name)) throw ModelError("body name '" + name + "' is empty or already used");
   for (const std::string& j : joint_names)
     if (j == joint_name) throw ModelError("joint name '" + joint_name + "' is already used");
@@ -132,10 +135,71 @@ int Model::add_body(const std::string& name, const std::string& parent_name, con
   joint_names.push_back(joint_name);
   joint_axis.push_back(a);
   limits.push_back(lim);
+  coordinate_names.push_back(joint_name);
+  coordinate_limits.push_back(lim);
   const int body = nbodies() - 1;
   frames.push_back(Frame{name, body, Placement{}});
   end_effector = static_cast<int>(frames.size()) - 1;
   return body;
+}
+
+bool Model::is_tree() const {
+  return !has_coordinate_map() && (!has_motors() || B_m.isDiagonal(0.0));
+}
+
+void Model::set_coordinate_map(const MatrixXd& T_, const VectorXd& q0_, const std::vector<std::string>& names,
+                               const std::vector<JointLimits>& lims) {
+  const Eigen::Index n = T_.cols();
+  if (T_.rows() != tree_dof() || q0_.size() != tree_dof())
+    throw ModelError("coordinate map: T must have " + std::to_string(tree_dof()) + " rows and q0 as many entries, got " +
+                     std::to_string(T_.rows()) + " x " + std::to_string(n) + " and " + std::to_string(q0_.size()));
+  require_finite("coordinate map T", T_);
+  require_finite("coordinate map q0", q0_);
+  if (n == 0 || Eigen::FullPivLU<MatrixXd>(T_).rank() < n)
+    throw ModelError("coordinate map: T must have full column rank (independent coordinates)");
+  if (static_cast<Eigen::Index>(names.size()) != n || static_cast<Eigen::Index>(lims.size()) != n)
+    throw ModelError("coordinate map: give one name and one limit per coordinate (" + std::to_string(n) + ")");
+  T = T_;
+  q0 = q0_;
+  coordinate_names = names;
+  coordinate_limits = lims;
+  rotor_inertia.resize(0);
+  Gamma.resize(0, 0);
+  B_m.resize(0, 0);
+  friction.clear();
+}
+
+void Model::set_motors(const VectorXd& I_m, const MatrixXd& G) {
+  if (G.cols() != dof() || G.rows() != I_m.size() || I_m.size() == 0)
+    throw ModelError("motors: Gamma must be (motors x " + std::to_string(dof()) + ") with one rotor inertia per motor, got " +
+                     std::to_string(G.rows()) + " x " + std::to_string(G.cols()) + " and " +
+                     std::to_string(I_m.size()) + " inertias");
+  require_finite("rotor inertia", I_m);
+  require_finite("transmission Gamma", G);
+  for (Eigen::Index k = 0; k < I_m.size(); ++k)
+    if (!(I_m[k] > 0.0)) throw ModelError("rotor inertia of motor " + std::to_string(k) + " must be positive, got " + fmt(I_m[k]));
+  if (Eigen::FullPivLU<MatrixXd>(G).rank() < G.rows())
+    throw ModelError("transmission Gamma is singular (rank below the number of motors)");
+  rotor_inertia = I_m;
+  Gamma = G;
+  B_m = G.transpose() * I_m.asDiagonal() * G;
+}
+
+void Model::set_friction(int i, const JointFriction& f) {
+  if (i < 0 || i >= dof()) throw ModelError("friction: coordinate index " + std::to_string(i) + " out of range");
+  const std::string who = "friction of '" + coordinate_names[i] + "': ";
+  for (double x : {f.viscous, f.coulomb_pos, f.coulomb_neg, f.breakaway, f.stribeck_velocity, f.stribeck_exponent,
+                   f.smoothing, f.sigma0, f.sigma1})
+    if (!std::isfinite(x) || x < 0.0) throw ModelError(who + "parameters must be finite and non-negative, got " + fmt(x));
+  if (f.breakaway > 0.0 && !(f.stribeck_velocity > 0.0))
+    throw ModelError(who + "a breakaway level needs a positive Stribeck velocity");
+  if (f.breakaway > 0.0 && f.breakaway < std::max(f.coulomb_pos, f.coulomb_neg))
+    throw ModelError(who + "breakaway level " + fmt(f.breakaway) + " is below the Coulomb level");
+  if (f.kind == JointFriction::Kind::LuGre &&
+      (!(f.sigma0 > 0.0) || !(f.coulomb_pos > 0.0) || f.coulomb_pos != f.coulomb_neg))
+    throw ModelError(who + "LuGre needs sigma0 > 0 and one positive Coulomb level for both directions");
+  if (friction.empty()) friction.assign(dof(), JointFriction{});
+  friction[i] = f;
 }
 
 int Model::add_fixed_body(const std::string& name, const std::string& parent_name, const Placement& placement,

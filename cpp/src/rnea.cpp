@@ -1,20 +1,22 @@
 #include "robodyn/rnea.hpp"
 
 #include "joint.hpp"
+#include "robodyn/friction.hpp"
 
 namespace robodyn {
 namespace {
 
-// Newton-Euler passes writing joint forces into `tau` (RBDA Table 5.1). A null qd or
-// qdd stands for zero; `with_gravity` gives the base the acceleration -g.
-void newton_euler(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
-                  bool with_gravity, VectorXd& tau) {
+// Newton-Euler passes over the tree writing joint forces into `tau` (RBDA Table 5.1). A null
+// qd or qdd stands for zero; `with_gravity` gives the base the acceleration -g.
+void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bool with_gravity, VectorXd& tau) {
   const Vector6d a0 = with_gravity ? detail::base_acceleration(model) : Vector6d::Zero();
+  const double* qd = s.qd;
+  const double* qdd = s.qdd;
   // forward pass: velocities, accelerations, body forces
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]);
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, s.q[i]);
     Vector6d& v = data.v[i];
     Vector6d& a = data.a[i];
     if (p < 0) {
@@ -43,6 +45,18 @@ void newton_euler(const Model& model, Data& data, const ConstVectorRef& q, const
   }
 }
 
+// T^T tau_tree(q, qd, qdd) into `out` (N): the rigid-body terms in the coordinates q
+void rigid_forces(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
+                  bool with_gravity, VectorXd& out) {
+  const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
+  if (!model.has_coordinate_map()) {
+    newton_euler(model, data, s, with_gravity, out);
+    return;
+  }
+  newton_euler(model, data, s, with_gravity, data.tau_tree);
+  out.noalias() = model.T.transpose() * data.tau_tree;
+}
+
 }  // namespace
 
 const VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
@@ -50,20 +64,22 @@ const VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, co
   detail::check_size(model, q, "q");
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
-  newton_euler(model, data, q, qd.data(), qdd.data(), true, data.tau);
+  rigid_forces(model, data, q, qd.data(), qdd.data(), true, data.tau);
+  if (model.has_motors()) data.tau.noalias() += model.B_m * qdd;
+  if (model.has_friction()) data.tau += friction_torque(model, data, qd);
   return data.tau;
 }
 
 const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVectorRef& q) {
   detail::check_size(model, q, "q");
-  newton_euler(model, data, q, nullptr, nullptr, true, data.g);
+  rigid_forces(model, data, q, nullptr, nullptr, true, data.g);
   return data.g;
 }
 
 const VectorXd& coriolis(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
   detail::check_size(model, q, "q");
   detail::check_size(model, qd, "qd");
-  newton_euler(model, data, q, qd.data(), nullptr, false, data.c);
+  rigid_forces(model, data, q, qd.data(), nullptr, false, data.c);
   return data.c;
 }
 
@@ -71,7 +87,7 @@ const VectorXd& nonlinear_effects(const Model& model, Data& data, const ConstVec
                                   const ConstVectorRef& qd) {
   detail::check_size(model, q, "q");
   detail::check_size(model, qd, "qd");
-  newton_euler(model, data, q, qd.data(), nullptr, true, data.nle);
+  rigid_forces(model, data, q, qd.data(), nullptr, true, data.nle);
   return data.nle;
 }
 

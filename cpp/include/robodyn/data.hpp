@@ -10,8 +10,6 @@
 
 namespace robodyn {
 
-using Eigen::MatrixXd;
-using Eigen::VectorXd;
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
 /// `Data data(model)` allocates everything; no algorithm allocates afterwards.
@@ -43,7 +41,15 @@ struct Data {
   Matrix6Xd J;     // jacobian, rows [linear; angular]
   double kinetic = 0.0, potential = 0.0;
 
+  VectorXd tau_f;  // friction_torque / lugre_friction
+  VectorXd zdot;   // lugre_state_derivative
+
   Eigen::LLT<MatrixXd> llt;  // Cholesky factor of M in forward_dynamics
+
+  // tree coordinates and terms behind a coordinate map (tree_dof), and scratch
+  VectorXd q_tree, qd_tree, qdd_tree, tau_tree, tmp;
+  MatrixXd M_tree, MT;  // M_tree T
+  Matrix6Xd J_tree;
 };
 
 }  // namespace robodyn

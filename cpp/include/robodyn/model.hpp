@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "robodyn/spatial.hpp"
 
 namespace robodyn {
@@ -16,6 +18,9 @@ class ModelError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 
 enum class JointType { Revolute, Prismatic };
 
@@ -33,6 +38,26 @@ struct BodyInertia {
   double mass = 0.0;
   Vector3d com = Vector3d::Zero();
   Matrix3d inertia = Matrix3d::Zero();
+};
+
+/// Friction torque at one joint, opposing the joint velocity v (MATH.md §2).
+/// Static kind: F_V v + (F_C + (F_S - F_C) exp(-|v / v_s|^delta)) s(v), with F_C = F_C+ for
+/// v > 0 and F_C- for v < 0, s = sgn, or tanh(v / epsilon) when `smoothing` epsilon > 0; the
+/// Stribeck term is absent while `breakaway` F_S is 0. LuGre kind (one internal state z):
+/// dz/dt = v - sigma0 |v| z / g(v), g(v) = F_C + (F_S - F_C) exp(-(v / v_s)^2),
+/// tau_f = sigma0 z + sigma1 dz/dt + F_V v; its steady state (dz/dt = 0) is g(v) sgn(v) + F_V v.
+/// All levels are magnitudes, >= 0.
+struct JointFriction {
+  enum class Kind { Static, LuGre };
+  Kind kind = Kind::Static;
+  double viscous = 0.0;            // F_V (LuGre: sigma2)
+  double coulomb_pos = 0.0;        // F_C+ (LuGre: F_C, both directions)
+  double coulomb_neg = 0.0;        // F_C-
+  double breakaway = 0.0;          // F_S: Stribeck peak and stiction level (0: none)
+  double stribeck_velocity = 0.0;  // v_s > 0 when breakaway > 0
+  double stribeck_exponent = 2.0;  // delta
+  double smoothing = 0.0;          // epsilon of tanh(v / epsilon); 0: sgn(v)
+  double sigma0 = 0.0, sigma1 = 0.0;  // LuGre bristle stiffness and damping
 };
 
 /// Placement of a child frame in a parent frame: rotation R (child axes in parent
@@ -55,8 +80,10 @@ struct Frame {
 /// of its body's internal frame, whose origin lies on the joint axis; `user_frame[i]`
 /// places the body frame the user defined (URDF link frame, DH frame, ...) in it.
 ///
-/// Room for the coordinate map q_tree = T q + q_0 of DESIGN.md §3: today T = I and
-/// dof() == tree_dof(); algorithms index the tree by tree coordinates.
+/// The robot's N independent coordinates q map to the tree's joint coordinates through a
+/// constant coordinate map q_tree = T q + q_0 (DESIGN.md §3; none: T = I). Motors add the
+/// reflected inertia B_m = Gamma^T diag(I_m) Gamma (theta_m = Gamma q) and joint friction
+/// acts on q: every algorithm evaluates the whole model, tau = T^T tau_tree + B_m qdd + tau_f.
 class Model {
  public:
   explicit Model(const std::string& base_name = "base");
@@ -81,12 +108,29 @@ class Model {
 
   void set_gravity(const Vector3d& gravity);
 
-  int dof() const { return tree_dof(); }
+  /// q_tree = T q + q0 with T (tree_dof x N) of full column rank; `names` and `limits`
+  /// describe the N coordinates. Clears motors and friction (they act on q).
+  void set_coordinate_map(const MatrixXd& T, const VectorXd& q0, const std::vector<std::string>& names,
+                          const std::vector<JointLimits>& limits);
+
+  /// Motors with rotor inertias I_m (> 0) and transmission theta_m = Gamma q (Gamma: motors x
+  /// N, full row rank; diag(n_r) for plain reduction gears): B_m = Gamma^T diag(I_m) Gamma.
+  void set_motors(const VectorXd& rotor_inertia, const MatrixXd& Gamma);
+
+  /// Friction on coordinate i.
+  void set_friction(int i, const JointFriction& friction);
+
+  int dof() const { return has_coordinate_map() ? static_cast<int>(T.cols()) : tree_dof(); }
   int tree_dof() const { return static_cast<int>(parent.size()); }
   int nbodies() const { return static_cast<int>(parent.size()); }
   int frame_id(const std::string& name) const;  // throws ModelError if unknown
   bool has_frame(const std::string& name) const;
   double total_mass() const;
+  bool has_coordinate_map() const { return T.size() > 0; }
+  bool has_motors() const { return rotor_inertia.size() > 0; }
+  bool has_friction() const { return !friction.empty(); }
+  /// ABA applies: no coordinate map and a diagonal B_m (armature).
+  bool is_tree() const;
 
   // ---- the tree, one entry per body (read-only for algorithms) ----
   std::vector<int> parent;
@@ -101,6 +145,16 @@ class Model {
   int end_effector = 0;              // default frame of jacobian(): the last body added, or set by builders
   Vector3d gravity = Vector3d(0.0, 0.0, -9.81);
   std::string name;                  // the robot's name (URDF <robot name>), may be empty
+
+  // ---- the coordinates q (N), motors and friction ----
+  MatrixXd T;                        // coordinate map (empty: identity)
+  VectorXd q0;                       // its offset (tree_dof)
+  std::vector<std::string> coordinate_names;  // N names (the joint names without a map)
+  std::vector<JointLimits> coordinate_limits;  // N limits
+  VectorXd rotor_inertia;            // I_m per motor (empty: no motors)
+  MatrixXd Gamma;                    // theta_m = Gamma q
+  MatrixXd B_m;                      // reflected rotor inertia, N x N (empty: none)
+  std::vector<JointFriction> friction;  // per coordinate (empty: none)
 
  private:
   Placement internal_placement_(int frame) const;  // frame placement in its body's internal frame

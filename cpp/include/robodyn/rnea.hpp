@@ -5,7 +5,8 @@
 
 namespace robodyn {
 
-/// tau = M(q) qdd + c(q, qd) + g(q), all inputs of size N. O(N).
+/// tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd), all inputs of size N: the whole
+/// model, with motors and friction when configured (LuGre in its steady state). O(N).
 const VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                      const ConstVectorRef& qdd);
 
@@ -15,7 +16,7 @@ const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVector
 /// c(q, qd) = rnea(q, qd, 0) with gravity off: Coriolis and centrifugal torques. O(N).
 const VectorXd& coriolis(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd);
 
-/// c(q, qd) + g(q) = rnea(q, qd, 0). O(N).
+/// c(q, qd) + g(q): rnea(q, qd, 0) without friction. O(N).
 const VectorXd& nonlinear_effects(const Model& model, Data& data, const ConstVectorRef& q,
                                   const ConstVectorRef& qd);
 

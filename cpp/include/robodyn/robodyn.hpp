@@ -6,6 +6,7 @@
 #include "robodyn/data.hpp"
 #include "robodyn/dh.hpp"
 #include "robodyn/energy.hpp"
+#include "robodyn/friction.hpp"
 #include "robodyn/kinematics.hpp"
 #include "robodyn/model.hpp"
 #include "robodyn/rnea.hpp"

@@ -1,0 +1,25 @@
+// Joint friction (MATH.md §2): viscous, Coulomb (by direction, optionally smooth), Stribeck,
+// and the LuGre model with one internal state per joint.
+#pragma once
+
+#include "robodyn/kinematics.hpp"
+
+namespace robodyn {
+
+/// Friction torque of one joint at velocity v: the static kinds as they are, LuGre in its
+/// steady state g(v) s(v) + F_V v.
+double friction_torque(const JointFriction& friction, double v);
+
+/// tau_f(qd) (N) for every coordinate (zero without friction), as friction_torque. O(N).
+const VectorXd& friction_torque(const Model& model, Data& data, const ConstVectorRef& qd);
+
+/// LuGre internal dynamics dz/dt = v - sigma0 |v| z / g(v) for the states z (N; zero rate for
+/// coordinates without LuGre friction). O(N).
+const VectorXd& lugre_state_derivative(const Model& model, Data& data, const ConstVectorRef& qd,
+                                       const ConstVectorRef& z);
+
+/// Friction torques with the LuGre states z: sigma0 z + sigma1 dz/dt + F_V v at LuGre joints,
+/// the static friction elsewhere. O(N).
+const VectorXd& lugre_friction(const Model& model, Data& data, const ConstVectorRef& qd, const ConstVectorRef& z);
+
+}  // namespace robodyn
