@@ -56,6 +56,7 @@ add_library(robodyn SHARED
   cpp/src/aba.cpp
   cpp/src/energy.cpp
   cpp/src/friction.cpp
+  cpp/src/momentum.cpp
   cpp/src/dh.cpp
   cpp/src/urdf.cpp
 )

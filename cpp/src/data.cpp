@@ -27,6 +27,8 @@ Data::Data(const Model& model) {
   J = Matrix6Xd::Zero(6, N);
   tau_f = VectorXd::Zero(N);
   zdot = VectorXd::Zero(N);
+  dT_dq = VectorXd::Zero(N);
+  x_momentum = VectorXd::Zero(2 * N);
   llt = Eigen::LLT<MatrixXd>(N);
   q_tree = VectorXd::Zero(n);
   qd_tree = VectorXd::Zero(n);

@@ -24,6 +24,12 @@ inline VectorXd random_vector(Rng& rng, int n, double scale = 1.0) {
   return x;
 }
 
+inline MatrixXd random_matrix(Rng& rng, int rows, int cols, double scale = 1.0) {
+  MatrixXd A(rows, cols);
+  for (int j = 0; j < cols; ++j) A.col(j) = random_vector(rng, rows, scale);
+  return A;
+}
+
 inline Vector3d random_vector3(Rng& rng, double scale = 1.0) { return random_vector(rng, 3, scale); }
 
 inline Matrix3d random_rotation(Rng& rng) {

@@ -136,6 +136,34 @@ Allocations allocations_in(Call&& call) {
                              std::to_string(n_.mallocs) + " malloc");                            \
   } while (0)
 
+// A branched tree behind a coordinate map onto fewer coordinates, with coupled motors and
+// friction of every kind.
+Model mapped_model() {
+  Model model = random_tree(12, true, 4);
+  Rng rng(40);
+  const int N = 6;
+  MatrixXd T(12, N);
+  for (int j = 0; j < N; ++j) T.col(j) = random_vector(rng, 12);
+  std::vector<std::string> names;
+  for (int i = 0; i < N; ++i) names.push_back("q" + std::to_string(i));
+  model.set_coordinate_map(T, random_vector(rng, 12), names, std::vector<JointLimits>(N));
+  model.set_motors(VectorXd::Constant(N, 0.01), MatrixXd::Identity(N, N) + 0.1 * MatrixXd::Ones(N, N));
+  JointFriction lugre;
+  lugre.kind = JointFriction::Kind::LuGre;
+  lugre.viscous = 0.4;
+  lugre.coulomb_pos = lugre.coulomb_neg = 1.0;
+  lugre.breakaway = 1.5;
+  lugre.stribeck_velocity = 0.001;
+  lugre.sigma0 = 1e5;
+  lugre.sigma1 = 316.0;
+  JointFriction stribeck = lugre;
+  stribeck.kind = JointFriction::Kind::Static;
+  stribeck.coulomb_neg = 0.8;
+  stribeck.smoothing = 0.01;
+  for (int i = 0; i < N; ++i) model.set_friction(i, i % 2 ? lugre : stribeck);
+  return model;
+}
+
 // Every hot-path call on one model, inputs created before the counted region.
 void check_model(const std::string& name, const Model& model, unsigned seed) {
   std::cout << "model " << name << ": N = " << model.dof() << "\n";
@@ -156,10 +184,15 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
   CHECK_NO_ALLOCATION(coriolis(model, data, q, qd));
   CHECK_NO_ALLOCATION(nonlinear_effects(model, data, q, qd));
   CHECK_NO_ALLOCATION(crba(model, data, q));
-  CHECK_NO_ALLOCATION(aba(model, data, q, qd, tau));
+  if (model.is_tree()) CHECK_NO_ALLOCATION(aba(model, data, q, qd, tau));
   CHECK_NO_ALLOCATION(forward_dynamics(model, data, q, qd, tau));
   CHECK_NO_ALLOCATION(T = kinetic_energy(model, data, q, qd));
   CHECK_NO_ALLOCATION(U = potential_energy(model, data, q));
+  CHECK_NO_ALLOCATION(friction_torque(model, data, qd));
+  CHECK_NO_ALLOCATION(lugre_state_derivative(model, data, qd, tau));
+  CHECK_NO_ALLOCATION(lugre_friction(model, data, qd, tau));
+  CHECK_NO_ALLOCATION(kinetic_energy_gradient(model, data, q, qd));
+  CHECK_NO_ALLOCATION(momentum_dynamics(model, data, q, qd, tau));
   CHECK(X.p.allFinite() && std::isfinite(T) && std::isfinite(U) && data.qdd.allFinite());
 }
 
@@ -196,5 +229,6 @@ int main() {
   check_model("branched tree", random_tree(30, true, 3), 13);
   check_model("URDF tree", urdf::load_string(urdf_tree()), 14);
   check_model("DH arm", dh::build(dh_arm_standard()), 15);
+  check_model("mapped tree with motors and friction", mapped_model(), 16);
   return exit_code();
 }

@@ -76,6 +76,69 @@ void check_potential_gradient(const Model& model, Data& data, const VectorXd& q)
   CHECK_NEAR(gravity_torque(model, data, q), dU, fd_tol);
 }
 
+// dT/dq = S^T qd by central differences of the kinetic energy; the momentum form's
+// pd = d/dt (M qd) = Mdot qd + M qdd along the flow, Mdot qd by central differences.
+void check_momentum_form(const Model& model, Data& data, const VectorXd& q, const VectorXd& qd,
+                         const VectorXd& tau) {
+  const int N = model.dof();
+  VectorXd dT(N);
+  for (int i = 0; i < N; ++i)
+    dT[i] = (kinetic_energy(model, data, q + h * VectorXd::Unit(N, i), qd) -
+             kinetic_energy(model, data, q - h * VectorXd::Unit(N, i), qd)) / (2.0 * h);
+  CHECK_NEAR(kinetic_energy_gradient(model, data, q, qd), dT, fd_tol);
+  const MatrixXd M = crba(model, data, q);
+  const VectorXd qdd = forward_dynamics(model, data, q, qd, tau);
+  const MatrixXd M_plus = crba(model, data, q + h * qd);  // crba returns data.M: copy each
+  const MatrixXd Mdot = (M_plus - crba(model, data, q - h * qd)) / (2.0 * h);
+  const VectorXd x = momentum_dynamics(model, data, q, M * qd, tau);
+  CHECK_NEAR(x.head(N), qd, tol);
+  CHECK_NEAR(x.tail(N), Mdot * qd + M * qdd, fd_tol);
+}
+
+// A random coordinate map q_tree = T q + q0 onto fewer coordinates, coupled motors and smooth
+// friction: the identities still hold in the coordinates q (rnea includes B_m and tau_f).
+Model mapped_model(int N_tree, unsigned seed) {
+  Model model = random_tree(N_tree, true, seed);
+  Rng rng(seed + 7);
+  const int N = (N_tree + 1) / 2;
+  std::vector<std::string> names;
+  for (int i = 0; i < N; ++i) names.push_back("q" + std::to_string(i));
+  model.set_coordinate_map(random_matrix(rng, N_tree, N), random_vector(rng, N_tree, 1.0), names,
+                           std::vector<JointLimits>(N));
+  model.set_motors(random_vector(rng, N, 0.1).cwiseAbs() + VectorXd::Constant(N, 0.01),
+                   random_matrix(rng, N, N) + 3.0 * MatrixXd::Identity(N, N));
+  for (int i = 0; i < N; ++i) {
+    JointFriction f;
+    f.viscous = 0.1 * (i + 1);
+    f.coulomb_pos = 0.2;
+    f.coulomb_neg = 0.3;
+    f.smoothing = 0.05;
+    model.set_friction(i, f);
+  }
+  return model;
+}
+
+void check_mapped(int N_tree) {
+  const Model model = mapped_model(N_tree, 100 + N_tree);
+  Data data(model);
+  const int N = model.dof();
+  Rng rng(200 + N_tree);
+  const VectorXd q = random_vector(rng, N, 1.0), qd = random_vector(rng, N, 1.0), qdd = random_vector(rng, N, 1.0),
+                 tau = random_vector(rng, N, 5.0);
+  const MatrixXd M = crba(model, data, q);
+  const VectorXd g = gravity_torque(model, data, q), c = coriolis(model, data, q, qd);
+  const VectorXd tau_f = friction_torque(model, data, qd);
+  CHECK_NEAR(rnea(model, data, q, qd, qdd), M * qdd + c + g + tau_f, tol);
+  for (int i = 0; i < N; ++i)
+    CHECK_NEAR(rnea(model, data, q, VectorXd::Zero(N), VectorXd::Unit(N, i)) - g, M.col(i), tol);
+  CHECK_NEAR(rnea(model, data, q, qd, forward_dynamics(model, data, q, qd, tau)), tau, tol);
+  CHECK_NEAR(kinetic_energy(model, data, q, qd), 0.5 * qd.dot(M * qd), tol);
+  CHECK(!model.is_tree());
+  check_jacobians(model, data, q);
+  check_potential_gradient(model, data, q);
+  check_momentum_form(model, data, q, qd, tau);
+}
+
 void check_tree(int N, bool branched) {
   const unsigned seed = 2 * N + branched;
   const Model model = random_tree(N, branched, seed);
@@ -89,6 +152,7 @@ void check_tree(int N, bool branched) {
     check_forward_dynamics(model, data, q, qd, tau);
     check_jacobians(model, data, q);
     check_potential_gradient(model, data, q);
+    check_momentum_form(model, data, q, qd, tau);
   }
 }
 
@@ -98,6 +162,7 @@ int main() {
   for (int N = 1; N <= 30; ++N) {
     check_tree(N, false);
     check_tree(N, true);
+    check_mapped(N);
   }
   return exit_code();
 }

@@ -43,6 +43,8 @@ struct Data {
 
   VectorXd tau_f;  // friction_torque / lugre_friction
   VectorXd zdot;   // lugre_state_derivative
+  VectorXd dT_dq;  // kinetic_energy_gradient
+  VectorXd x_momentum;  // momentum_dynamics: (qd, pd)
 
   Eigen::LLT<MatrixXd> llt;  // Cholesky factor of M in forward_dynamics
 

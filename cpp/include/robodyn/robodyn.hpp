@@ -9,6 +9,7 @@
 #include "robodyn/friction.hpp"
 #include "robodyn/kinematics.hpp"
 #include "robodyn/model.hpp"
+#include "robodyn/momentum.hpp"
 #include "robodyn/rnea.hpp"
 #include "robodyn/spatial.hpp"
 #include "robodyn/urdf.hpp"
