@@ -56,6 +56,9 @@ add_library(robodyn SHARED
   cpp/src/aba.cpp
   cpp/src/energy.cpp
   cpp/src/friction.cpp
+  cpp/src/rotors.cpp
+  cpp/src/elastic.cpp
+  cpp/src/stiction.cpp
   cpp/src/momentum.cpp
   cpp/src/dh.cpp
   cpp/src/urdf.cpp

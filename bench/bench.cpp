@@ -91,6 +91,7 @@ robodyn::Model load(const bench::RobotSpec& spec) {
   options.root = spec.root;
   options.tip = spec.tip;
   options.locked_joints = spec.locked;
+  options.friction = false;  // the rigid-body terms alone, as Pinocchio computes them
   return robodyn::urdf::load(spec.path, options);
 }
 

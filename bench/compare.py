@@ -210,7 +210,7 @@ def compare_python(panda, batch, seed):
     import pinocchio as pin
     import robodyn
 
-    robot = robodyn.Robot.from_urdf(str(panda), locked_joints=PANDA_LOCKED)
+    robot = robodyn.Robot.from_urdf(str(panda), locked_joints=PANDA_LOCKED, friction=False)
     full = pin.buildModelFromUrdf(str(panda))
     model = pin.buildReducedModel(full, [full.getJointId(j) for j in PANDA_LOCKED], pin.neutral(full))
     data = model.createData()

@@ -8,6 +8,7 @@ namespace {
 // the tree's joint-space inertia matrix into M (tree_dof x tree_dof), RBDA Table 6.2
 void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M) {
   const int n = model.nbodies();
+  M.setZero();  // entries of bodies on different branches stay zero
   for (int i = 0; i < n; ++i) {
     data.X_up[i] = detail::joint_transform(model, i, q[i]);
     data.Ic[i] = model.I[i];

@@ -29,6 +29,10 @@ Data::Data(const Model& model) {
   zdot = VectorXd::Zero(N);
   dT_dq = VectorXd::Zero(N);
   x_momentum = VectorXd::Zero(2 * N);
+  stick.assign(N, Stick::Moving);
+  M_held = MatrixXd::Zero(N, N);
+  tau_net = VectorXd::Zero(N);
+  f_hold = VectorXd::Zero(N);
   llt = Eigen::LLT<MatrixXd>(N);
   q_tree = VectorXd::Zero(n);
   qd_tree = VectorXd::Zero(n);

@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -77,6 +78,14 @@ JointLimits limits_of(const ::urdf::Joint& joint) {
   return l;
 }
 
+// Viscous and Coulomb friction from <dynamics damping="" friction="">.
+JointFriction friction_of(const ::urdf::JointDynamics& dynamics) {
+  JointFriction f;
+  f.viscous = dynamics.damping;
+  f.coulomb_pos = f.coulomb_neg = dynamics.friction;
+  return f;
+}
+
 class Builder {
  public:
   Builder(const ::urdf::ModelInterface& urdf, const Options& options) : urdf_(urdf), options_(options) {}
@@ -100,6 +109,14 @@ class Builder {
         add_fixed_subtree(*path[k], k + 1 < path.size() ? path[k + 1] : nullptr);
       }
       model_.end_effector = model_.frame_id(options_.tip);
+    }
+    // friction acts on the coordinates, so it follows the whole tree
+    for (const auto& [body, joint] : options_.friction ? dynamic_joints_ : decltype(dynamic_joints_){}) {
+      try {
+        model_.set_friction(body, friction_of(*joint->dynamics));
+      } catch (const ModelError& e) {
+        throw ModelError(std::string("URDF <dynamics>: ") + e.what());
+      }
     }
     return std::move(model_);
   }
@@ -165,7 +182,10 @@ class Builder {
         if (locked) break;
         const JointType type = joint.type == ::urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
         const Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
-        model_.add_body(link.name, parent, joint.name, type, axis, origin, inertia_of(link), limits_of(joint));
+        const int body =
+            model_.add_body(link.name, parent, joint.name, type, axis, origin, inertia_of(link), limits_of(joint));
+        if (joint.dynamics && (joint.dynamics->damping != 0.0 || joint.dynamics->friction != 0.0))
+          dynamic_joints_.emplace_back(body, &joint);
         return;
       }
       case ::urdf::Joint::FIXED:
@@ -183,6 +203,7 @@ class Builder {
   const ::urdf::ModelInterface& urdf_;
   const Options& options_;
   Model model_;
+  std::vector<std::pair<int, const ::urdf::Joint*>> dynamic_joints_;  // bodies moved by joints with <dynamics>
 };
 
 }  // namespace

@@ -6,7 +6,9 @@ pybind11_add_module(_core
   bind_model.cpp
   bind_builders.cpp
   bind_dynamics.cpp
+  bind_friction.cpp
   bind_kinematics.cpp
+  bind_elastic.cpp
 )
 target_link_libraries(_core PRIVATE robodyn::robodyn)
 target_compile_definitions(_core PRIVATE ROBODYN_VERSION=${PROJECT_VERSION})

@@ -12,8 +12,8 @@ using namespace pybind11::literals;
 namespace {
 
 urdf::Options urdf_options(const std::string& root, const std::string& tip,
-                           const std::vector<std::string>& locked_joints, const Array& gravity) {
-  return {root, tip, locked_joints, fixed_arg<3, 1>(gravity, "gravity")};
+                           const std::vector<std::string>& locked_joints, const Array& gravity, bool friction) {
+  return {root, tip, locked_joints, fixed_arg<3, 1>(gravity, "gravity"), friction};
 }
 
 }  // namespace
@@ -22,19 +22,19 @@ void bind_builders(py::module_& m) {
   m.def(
       "urdf_load",
       [](const std::string& path, const std::string& root, const std::string& tip,
-         const std::vector<std::string>& locked_joints, const Array& gravity) {
-        return urdf::load(path, urdf_options(root, tip, locked_joints, gravity));
+         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction) {
+        return urdf::load(path, urdf_options(root, tip, locked_joints, gravity, friction));
       },
-      "path"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a,
+      "path"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a,
       "A fixed-base model from a URDF file; `root`/`tip` (empty: the whole tree) extract a chain, "
-      "`locked_joints` are welded at position 0.");
+      "`locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>.");
   m.def(
       "urdf_load_string",
       [](const std::string& xml, const std::string& root, const std::string& tip,
-         const std::vector<std::string>& locked_joints, const Array& gravity) {
-        return urdf::load_string(xml, urdf_options(root, tip, locked_joints, gravity));
+         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction) {
+        return urdf::load_string(xml, urdf_options(root, tip, locked_joints, gravity, friction));
       },
-      "xml"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "The same as urdf_load from URDF XML text.");
+      "xml"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a, "The same as urdf_load from URDF XML text.");
 
   py::native_enum<dh::Convention>(m, "DHConvention", "enum.Enum",
                                   "Standard (frame i at the far end of link i) or Modified (Craig).")

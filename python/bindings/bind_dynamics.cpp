@@ -1,7 +1,7 @@
-// The rigid-body dynamics terms M(q) qdd + c(q, qd) + g(q) = tau and the energies.
+// The dynamics terms (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) = tau and the energies.
 // name(model, data, ...) evaluates one sample (N,) in `data`; name_batch(model, ...) evaluates
 // every row of (T, N) inputs.
-#include "bindings.hpp"
+#include "vector_function.hpp"
 
 namespace robodyn::python {
 
@@ -9,86 +9,8 @@ using namespace pybind11::literals;
 
 namespace {
 
-using Algorithm1 = const VectorXd& (*)(const Model&, Data&, const ConstVectorRef&);
-using Algorithm2 = const VectorXd& (*)(const Model&, Data&, const ConstVectorRef&, const ConstVectorRef&);
-using Algorithm3 = const VectorXd& (*)(const Model&, Data&, const ConstVectorRef&, const ConstVectorRef&,
-                                       const ConstVectorRef&);
-
-// f(q) -> (N,): `name` and `name_batch`
-void def_vector_function(py::module_& m, const char* name, Algorithm1 f, const char* doc) {
-  m.def(
-      name,
-      [f](const Model& model, Data& data, const Array& q) {
-        check_workspace(model, data);
-        const Vector Q = vector_arg(q, "q", model.dof());
-        return to_array(f(model, data, Q), true);
-      },
-      "model"_a, "data"_a, "q"_a, doc);
-  m.def(
-      (std::string(name) + "_batch").c_str(),
-      [f](const Model& model, const Array& q) {
-        const Samples Q = batch_arg(q, "q", model.dof());
-        py::array_t<double> out = new_array({Q.rows(), Q.cols()});
-        OutRows y(out.mutable_data(), Q.rows(), Q.cols());
-        for_each_sample(model, Q.rows(), [&](Data& data, Index t) { y.row(t) = f(model, data, Q.row(t).transpose()); });
-        return out;
-      },
-      "model"_a, "q"_a, batch_doc(doc).c_str());
-}
-
-// f(q, x) -> (N,) with x named `x_name`
-void def_vector_function(py::module_& m, const char* name, Algorithm2 f, const char* x_name, const char* doc) {
-  m.def(
-      name,
-      [f, x_name](const Model& model, Data& data, const Array& q, const Array& x) {
-        check_workspace(model, data);
-        const Vector Q = vector_arg(q, "q", model.dof()), X = vector_arg(x, x_name, model.dof());
-        return to_array(f(model, data, Q, X), true);
-      },
-      "model"_a, "data"_a, "q"_a, py::arg(x_name), doc);
-  m.def(
-      (std::string(name) + "_batch").c_str(),
-      [f, x_name](const Model& model, const Array& q, const Array& x) {
-        const Samples Q = batch_arg(q, "q", model.dof()), X = batch_arg(x, x_name, model.dof(), Q.rows());
-        py::array_t<double> out = new_array({Q.rows(), Q.cols()});
-        OutRows y(out.mutable_data(), Q.rows(), Q.cols());
-        for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
-          y.row(t) = f(model, data, Q.row(t).transpose(), X.row(t).transpose());
-        });
-        return out;
-      },
-      "model"_a, "q"_a, py::arg(x_name), batch_doc(doc).c_str());
-}
-
-// f(q, qd, x) -> (N,) with x named `x_name`
-void def_vector_function(py::module_& m, const char* name, Algorithm3 f, const char* x_name, const char* doc) {
-  m.def(
-      name,
-      [f, x_name](const Model& model, Data& data, const Array& q, const Array& qd, const Array& x) {
-        check_workspace(model, data);
-        const int N = model.dof();
-        const Vector Q = vector_arg(q, "q", N), QD = vector_arg(qd, "qd", N), X = vector_arg(x, x_name, N);
-        return to_array(f(model, data, Q, QD, X), true);
-      },
-      "model"_a, "data"_a, "q"_a, "qd"_a, py::arg(x_name), doc);
-  m.def(
-      (std::string(name) + "_batch").c_str(),
-      [f, x_name](const Model& model, const Array& q, const Array& qd, const Array& x) {
-        const int N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows()),
-                      X = batch_arg(x, x_name, N, Q.rows());
-        py::array_t<double> out = new_array({Q.rows(), N});
-        OutRows y(out.mutable_data(), Q.rows(), N);
-        for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
-          y.row(t) = f(model, data, Q.row(t).transpose(), QD.row(t).transpose(), X.row(t).transpose());
-        });
-        return out;
-      },
-      "model"_a, "q"_a, "qd"_a, py::arg(x_name), batch_doc(doc).c_str());
-}
-
 void def_mass_matrix(py::module_& m) {
-  const char* doc = "The joint-space inertia matrix M(q), (N, N), symmetric.";
+  const char* doc = "The joint-space inertia matrix M(q) + B_m, (N, N), symmetric.";
   m.def(
       "crba",
       [](const Model& model, Data& data, const Array& q) {
@@ -114,7 +36,7 @@ void def_mass_matrix(py::module_& m) {
 
 // kinetic_energy(q, qd) and potential_energy(q) -> float, (T,) for batches
 void def_energies(py::module_& m) {
-  const char* kinetic_doc = "Kinetic energy T = 1/2 qd^T M(q) qd.";
+  const char* kinetic_doc = "Kinetic energy T = 1/2 qd^T (M(q) + B_m) qd.";
   const char* potential_doc = "Potential energy U(q) = -sum_i m_i g^T p_ci (zero at the base origin).";
   m.def(
       "kinetic_energy",
@@ -160,14 +82,18 @@ void def_energies(py::module_& m) {
 }  // namespace
 
 void bind_dynamics(py::module_& m) {
-  def_vector_function(m, "rnea", rnea, "qdd", "Inverse dynamics tau = M(q) qdd + c(q, qd) + g(q) (RNEA).");
-  def_vector_function(m, "gravity_torque", gravity_torque, "Gravity torque g(q).");
-  def_vector_function(m, "coriolis", coriolis, "qd", "Coriolis and centrifugal torque c(q, qd).");
-  def_vector_function(m, "nonlinear_effects", nonlinear_effects, "qd", "c(q, qd) + g(q).");
-  def_vector_function(m, "aba", aba, "tau", "Forward dynamics qdd = M^-1 (tau - c - g) (ABA).");
-  def_vector_function(m, "forward_dynamics", forward_dynamics, "tau",
-                      "Forward dynamics qdd = M^-1 (tau - c - g) (CRBA + Cholesky; ValueError if M is not "
-                      "positive definite).");
+  def_vector_function(m, "rnea", rnea, "q", "qd", "qdd",
+                      "Inverse dynamics tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) (RNEA), the whole "
+                      "model: motors and friction when configured, LuGre friction in its steady state.");
+  def_vector_function(m, "gravity_torque", gravity_torque, "q", "Gravity torque g(q).");
+  def_vector_function(m, "coriolis", coriolis, "q", "qd", "Coriolis and centrifugal torque c(q, qd).");
+  def_vector_function(m, "nonlinear_effects", nonlinear_effects, "q", "qd", "c(q, qd) + g(q), without friction.");
+  def_vector_function(m, "aba", aba, "q", "qd", "tau",
+                      "Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (ABA; ValueError unless "
+                      "model.is_tree).");
+  def_vector_function(m, "forward_dynamics", forward_dynamics, "q", "qd", "tau",
+                      "Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (CRBA + Cholesky, every model; "
+                      "ValueError if M is not positive definite).");
   def_mass_matrix(m);
   def_energies(m);
 }

@@ -37,13 +37,110 @@ void bind_parameters(py::module_& m) {
       .def_readonly("mass", &BodyInertia::mass)
       .def_property_readonly("com", [](const BodyInertia& b) { return to_array(b.com, true); })
       .def_property_readonly("inertia", [](const BodyInertia& b) { return to_array(b.inertia); });
+
+  py::native_enum<JointFriction::Kind>(m, "FrictionKind", "enum.Enum",
+                                       "Friction model of a joint: Static (no internal state) or LuGre.")
+      .value("Static", JointFriction::Kind::Static)
+      .value("LuGre", JointFriction::Kind::LuGre)
+      .finalize();
+
+  py::class_<JointFriction>(m, "JointFriction",
+                            "Friction of one joint (MATH.md section 2); the levels are magnitudes >= 0.\n"
+                            "Static: F_V v + (F_C + (F_S - F_C) exp(-|v / v_s|^delta)) s(v), F_C = coulomb_pos for\n"
+                            "v > 0 and coulomb_neg for v < 0, s = sgn or tanh(v / smoothing); no Stribeck term while\n"
+                            "breakaway is 0. LuGre: dz/dt = v - sigma0 |v| z / g(v), tau_f = sigma0 z + sigma1 dz/dt +\n"
+                            "viscous v, g(v) = F_C + (F_S - F_C) exp(-(v / v_s)^2).")
+      .def(py::init([](JointFriction::Kind kind, double viscous, double coulomb_pos, double coulomb_neg,
+                       double breakaway, double stribeck_velocity, double stribeck_exponent, double smoothing,
+                       double sigma0, double sigma1) {
+             return JointFriction{kind,     viscous,           coulomb_pos,       coulomb_neg, breakaway,
+                                  stribeck_velocity, stribeck_exponent, smoothing, sigma0,     sigma1};
+           }),
+           py::arg_v("kind", JointFriction::Kind::Static, "FrictionKind.Static"), "viscous"_a = 0.0, "coulomb_pos"_a = 0.0, "coulomb_neg"_a = 0.0,
+           "breakaway"_a = 0.0, "stribeck_velocity"_a = 0.0, "stribeck_exponent"_a = 2.0, "smoothing"_a = 0.0,
+           "sigma0"_a = 0.0, "sigma1"_a = 0.0)
+      .def_readonly("kind", &JointFriction::kind)
+      .def_readonly("viscous", &JointFriction::viscous)
+      .def_readonly("coulomb_pos", &JointFriction::coulomb_pos)
+      .def_readonly("coulomb_neg", &JointFriction::coulomb_neg)
+      .def_readonly("breakaway", &JointFriction::breakaway)
+      .def_readonly("stribeck_velocity", &JointFriction::stribeck_velocity)
+      .def_readonly("stribeck_exponent", &JointFriction::stribeck_exponent)
+      .def_readonly("smoothing", &JointFriction::smoothing)
+      .def_readonly("sigma0", &JointFriction::sigma0)
+      .def_readonly("sigma1", &JointFriction::sigma1);
+}
+
+// Motors, friction and the coordinate map: each setter validates everything before it changes the model.
+template <typename Class>
+void bind_coordinates(Class& model_class) {
+  model_class
+      .def(
+          "set_coordinate_map",
+          [](Model& model, const Array& T, const Array& q0, const std::vector<std::string>& names,
+             const std::vector<JointLimits>& limits) {
+            check_array(T, "T", {model.tree_dof(), -1});
+            const Samples T_rows(T.data(), T.shape(0), T.shape(1));
+            model.set_coordinate_map(T_rows, vector_arg(q0, "q0", model.tree_dof()), names, limits);
+          },
+          "T"_a, "q0"_a, "names"_a, "limits"_a,
+          "q_tree = T q + q0: T (tree_dof, N) of full column rank; `names` and `limits` describe the N "
+          "coordinates. Clears motors and friction.")
+      .def_property_readonly(
+          "coordinate_map", [](const Model& model) { return to_array(model.T); },
+          "T (tree_dof, N) of q_tree = T q + q0 (empty without a map).")
+      .def_property_readonly(
+          "coordinate_offset", [](const Model& model) { return to_array(model.q0, true); },
+          "q0 (tree_dof,) of q_tree = T q + q0 (empty without a map).")
+      .def_property_readonly("has_coordinate_map", &Model::has_coordinate_map)
+      .def_readonly("coordinate_names", &Model::coordinate_names, "Names of the N coordinates q.")
+      .def_readonly("coordinate_limits", &Model::coordinate_limits, "Limits of the N coordinates q.")
+      .def_property_readonly("tree_dof", &Model::tree_dof, "Number of tree joints.")
+      .def(
+          "set_motors",
+          [](Model& model, const Array& rotor_inertia, const Array& Gamma) {
+            check_array(rotor_inertia, "rotor_inertia", {-1});
+            check_array(Gamma, "Gamma", {rotor_inertia.shape(0), model.dof()});
+            const Samples G(Gamma.data(), Gamma.shape(0), Gamma.shape(1));
+            model.set_motors(vector_arg(rotor_inertia, "rotor_inertia", rotor_inertia.shape(0)), G);
+          },
+          "rotor_inertia"_a, "Gamma"_a,
+          "Motors with rotor inertias I_m (> 0) behind the transmission theta_m = Gamma q (motors x N, full "
+          "row rank): B_m = Gamma^T diag(I_m) Gamma.")
+      .def_property_readonly("has_motors", &Model::has_motors)
+      .def_property_readonly(
+          "rotor_inertia", [](const Model& model) { return to_array(model.rotor_inertia, true); },
+          "I_m per motor (empty without motors).")
+      .def_property_readonly(
+          "Gamma", [](const Model& model) { return to_array(model.Gamma); },
+          "The transmission theta_m = Gamma q (empty without motors).")
+      .def_property_readonly(
+          "B_m", [](const Model& model) { return to_array(model.B_m); },
+          "The reflected rotor inertia Gamma^T diag(I_m) Gamma (empty without motors).")
+      .def(
+          "set_friction",
+          [](Model& model, const std::vector<JointFriction>& friction) {
+            if (static_cast<int>(friction.size()) != model.dof())
+              throw std::invalid_argument("friction: give one JointFriction per coordinate (" +
+                                          std::to_string(model.dof()) + "), got " + std::to_string(friction.size()));
+            Model checked = model;  // every joint validated before the model changes
+            for (int i = 0; i < model.dof(); ++i) checked.set_friction(i, friction[i]);
+            model.friction = checked.friction;
+          },
+          "friction"_a, "Friction of every coordinate, one JointFriction each (ValueError naming the joint).")
+      .def_property_readonly("has_friction", &Model::has_friction)
+      .def_readonly("friction", &Model::friction, "Friction per coordinate (empty without friction).")
+      .def_property_readonly("is_tree", &Model::is_tree,
+                             "True when ABA applies: no coordinate map and a diagonal B_m.");
 }
 
 void bind_model_class(py::module_& m) {
-  py::class_<Model>(m, "Model",
-                    "Kinematic tree of bodies, each moved by one revolute or prismatic joint.\n"
-                    "Placements are 4x4 homogeneous transforms; frames are named.")
-      .def(py::init<const std::string&>(), "base"_a = "base", "An empty tree whose fixed base frame is `base`.")
+  py::class_<Model> model_class(m, "Model",
+                                "Kinematic tree of bodies, each moved by one revolute or prismatic joint.\n"
+                                "Placements are 4x4 homogeneous transforms; frames are named; the N "
+                                "coordinates q map to the tree joints (coordinate map), motors and friction act "
+                                "on q.");
+  model_class.def(py::init<const std::string&>(), "base"_a = "base", "An empty tree whose fixed base frame is `base`.")
       .def(
           "add_body",
           [](Model& model, const std::string& name, const std::string& parent, const std::string& joint_name,
@@ -108,6 +205,7 @@ void bind_model_class(py::module_& m) {
             model.end_effector = frame;
           },
           "Index of the default frame of jacobian().");
+  bind_coordinates(model_class);
 }
 
 }  // namespace

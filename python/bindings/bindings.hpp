@@ -12,7 +12,9 @@ namespace robodyn::python {
 void bind_model(py::module_& m);       // JointType, JointLimits, BodyInertia, Model, Data
 void bind_builders(py::module_& m);    // URDF and DH builders
 void bind_dynamics(py::module_& m);    // RNEA and its terms, CRBA, forward dynamics, energy
+void bind_friction(py::module_& m);    // friction torques, the LuGre state, stiction
 void bind_kinematics(py::module_& m);  // frame placements and Jacobians
+void bind_elastic(py::module_& m);     // rotor bodies, elastic joints
 
 /// Throws ValueError unless `data` was built for `model` (a stale workspace would be indexed out of bounds).
 inline void check_workspace(const Model& model, const Data& data) {

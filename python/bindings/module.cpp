@@ -13,5 +13,7 @@ PYBIND11_MODULE(_core, m) {
   robodyn::python::bind_model(m);
   robodyn::python::bind_builders(m);
   robodyn::python::bind_dynamics(m);
+  robodyn::python::bind_friction(m);
   robodyn::python::bind_kinematics(m);
+  robodyn::python::bind_elastic(m);
 }

@@ -10,10 +10,11 @@ import importlib
 from pathlib import Path
 
 from . import _core
+from .elastic import ElasticJointRobot, with_rotor_bodies
 from .robot import Robot
 
 __version__: str = _core.__version__
-__all__ = ["Robot", "__version__", "cmake_prefix"]
+__all__ = ["ElasticJointRobot", "Robot", "__version__", "cmake_prefix", "with_rotor_bodies"]
 
 
 def cmake_prefix() -> str:

@@ -10,7 +10,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BodyInertia', 'DHConvention', 'DHRow', 'Data', 'JointLimits', 'JointType', 'Model', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'crba', 'crba_batch', 'dh_build', 'forward_dynamics', 'forward_dynamics_batch', 'frame_placement', 'frame_placement_batch', 'gravity_torque', 'gravity_torque_batch', 'jacobian', 'jacobian_batch', 'kinetic_energy', 'kinetic_energy_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'rnea', 'rnea_batch', 'urdf_load', 'urdf_load_string']
+__all__: list[str] = ['BodyInertia', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'gravity_torque', 'gravity_torque_batch', 'jacobian', 'jacobian_batch', 'kinetic_energy', 'kinetic_energy_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'rnea', 'rnea_batch', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
 class JointType(enum.Enum):
     """
     Joint type: Revolute or Prismatic.
@@ -53,10 +53,59 @@ class BodyInertia:
     @property
     def mass(self) -> float:
         ...
+class FrictionKind(enum.Enum):
+    """
+    Friction model of a joint: Static (no internal state) or LuGre.
+    """
+    LuGre: typing.ClassVar[FrictionKind]
+    Static: typing.ClassVar[FrictionKind]
+    @classmethod
+    def __new__(cls, value):
+        ...
+class JointFriction:
+    """
+    Friction of one joint (MATH.md section 2); the levels are magnitudes >= 0.
+    Static: F_V v + (F_C + (F_S - F_C) exp(-|v / v_s|^delta)) s(v), F_C = coulomb_pos for
+    v > 0 and coulomb_neg for v < 0, s = sgn or tanh(v / smoothing); no Stribeck term while
+    breakaway is 0. LuGre: dz/dt = v - sigma0 |v| z / g(v), tau_f = sigma0 z + sigma1 dz/dt +
+    viscous v, g(v) = F_C + (F_S - F_C) exp(-(v / v_s)^2).
+    """
+    def __init__(self, kind: FrictionKind = ..., viscous: typing.SupportsFloat | typing.SupportsIndex = 0.0, coulomb_pos: typing.SupportsFloat | typing.SupportsIndex = 0.0, coulomb_neg: typing.SupportsFloat | typing.SupportsIndex = 0.0, breakaway: typing.SupportsFloat | typing.SupportsIndex = 0.0, stribeck_velocity: typing.SupportsFloat | typing.SupportsIndex = 0.0, stribeck_exponent: typing.SupportsFloat | typing.SupportsIndex = 2.0, smoothing: typing.SupportsFloat | typing.SupportsIndex = 0.0, sigma0: typing.SupportsFloat | typing.SupportsIndex = 0.0, sigma1: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    @property
+    def breakaway(self) -> float:
+        ...
+    @property
+    def coulomb_neg(self) -> float:
+        ...
+    @property
+    def coulomb_pos(self) -> float:
+        ...
+    @property
+    def kind(self) -> FrictionKind:
+        ...
+    @property
+    def sigma0(self) -> float:
+        ...
+    @property
+    def sigma1(self) -> float:
+        ...
+    @property
+    def smoothing(self) -> float:
+        ...
+    @property
+    def stribeck_exponent(self) -> float:
+        ...
+    @property
+    def stribeck_velocity(self) -> float:
+        ...
+    @property
+    def viscous(self) -> float:
+        ...
 class Model:
     """
     Kinematic tree of bodies, each moved by one revolute or prismatic joint.
-    Placements are 4x4 homogeneous transforms; frames are named.
+    Placements are 4x4 homogeneous transforms; frames are named; the N coordinates q map to the tree joints (coordinate map), motors and friction act on q.
     """
     def __init__(self, base: str = 'base') -> None:
         """
@@ -78,11 +127,53 @@ class Model:
         """
         Index of frame `name` (ValueError if unknown).
         """
+    def set_coordinate_map(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], names: collections.abc.Sequence[str], limits: collections.abc.Sequence[JointLimits]) -> None:
+        """
+        q_tree = T q + q0: T (tree_dof, N) of full column rank; `names` and `limits` describe the N coordinates. Clears motors and friction.
+        """
+    def set_friction(self, friction: collections.abc.Sequence[JointFriction]) -> None:
+        """
+        Friction of every coordinate, one JointFriction each (ValueError naming the joint).
+        """
+    def set_motors(self, rotor_inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Gamma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        """
+        Motors with rotor inertias I_m (> 0) behind the transmission theta_m = Gamma q (motors x N, full row rank): B_m = Gamma^T diag(I_m) Gamma.
+        """
     def total_mass(self) -> float:
         ...
     @property
+    def B_m(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The reflected rotor inertia Gamma^T diag(I_m) Gamma (empty without motors).
+        """
+    @property
+    def Gamma(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The transmission theta_m = Gamma q (empty without motors).
+        """
+    @property
     def body_names(self) -> list[str]:
         ...
+    @property
+    def coordinate_limits(self) -> list[JointLimits]:
+        """
+        Limits of the N coordinates q.
+        """
+    @property
+    def coordinate_map(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        T (tree_dof, N) of q_tree = T q + q0 (empty without a map).
+        """
+    @property
+    def coordinate_names(self) -> list[str]:
+        """
+        Names of the N coordinates q.
+        """
+    @property
+    def coordinate_offset(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        q0 (tree_dof,) of q_tree = T q + q0 (empty without a map).
+        """
     @property
     def dof(self) -> int:
         """
@@ -102,6 +193,11 @@ class Model:
         Every frame: the base, then bodies, fixed links and added frames, in order of creation.
         """
     @property
+    def friction(self) -> list[JointFriction]:
+        """
+        Friction per coordinate (empty without friction).
+        """
+    @property
     def gravity(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Gravity (3,) in the base frame.
@@ -109,6 +205,20 @@ class Model:
     @gravity.setter
     def gravity(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
         ...
+    @property
+    def has_coordinate_map(self) -> bool:
+        ...
+    @property
+    def has_friction(self) -> bool:
+        ...
+    @property
+    def has_motors(self) -> bool:
+        ...
+    @property
+    def is_tree(self) -> bool:
+        """
+        True when ABA applies: no coordinate map and a diagonal B_m.
+        """
     @property
     def joint_names(self) -> list[str]:
         ...
@@ -131,6 +241,16 @@ class Model:
     @name.setter
     def name(self, arg0: str) -> None:
         ...
+    @property
+    def rotor_inertia(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        I_m per motor (empty without motors).
+        """
+    @property
+    def tree_dof(self) -> int:
+        """
+        Number of tree joints.
+        """
 class Data:
     """
     Workspace of one thread for a model: every buffer, allocated once.
@@ -152,13 +272,40 @@ class DHRow:
     """
     def __init__(self, a: typing.SupportsFloat | typing.SupportsIndex, alpha: typing.SupportsFloat | typing.SupportsIndex, d: typing.SupportsFloat | typing.SupportsIndex, theta: typing.SupportsFloat | typing.SupportsIndex, type: JointType, inertia: BodyInertia, limits: JointLimits) -> None:
         ...
+class RotorCoordinates(enum.Enum):
+    """
+    What turns the rotor bodies: Rigid (rotor i turns n_r,i q_i, N coordinates) or Free (n_r,i theta_i, 2N coordinates (q, theta)).
+    """
+    Free: typing.ClassVar[RotorCoordinates]
+    Rigid: typing.ClassVar[RotorCoordinates]
+    @classmethod
+    def __new__(cls, value):
+        ...
+class ElasticJoints:
+    """
+    Joint springs K (N,) > 0 and transmission dampers D (N,) >= 0.
+    """
+    def __init__(self, stiffness: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], damping: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    @property
+    def damping(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def stiffness(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class ElasticData:
+    """
+    Workspace of elastic_dynamics and elastic_energy for one model.
+    """
+    def __init__(self, model: Model) -> None:
+        ...
 def aba(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    Forward dynamics qdd = M^-1 (tau - c - g) (ABA).
+    Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (ABA; ValueError unless model.is_tree).
     """
 def aba_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    Forward dynamics qdd = M^-1 (tau - c - g) (ABA). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (ABA; ValueError unless model.is_tree). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def coriolis(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -170,23 +317,47 @@ def coriolis_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, num
     """
 def crba(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    The joint-space inertia matrix M(q), (N, N), symmetric.
+    The joint-space inertia matrix M(q) + B_m, (N, N), symmetric.
     """
 def crba_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    The joint-space inertia matrix M(q), (N, N), symmetric. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    The joint-space inertia matrix M(q) + B_m, (N, N), symmetric. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def dh_build(rows: collections.abc.Sequence[DHRow], convention: DHConvention, gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Model:
     """
     A serial chain from DH rows: bodies link1..linkN, joints joint1..jointN.
     """
+def elastic_dynamics(model: Model, data: ElasticData, elastic: ElasticJoints, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    State derivative xdot = [qd, thetad, qdd, thetadd] (4N) of an elastic-joint model at x (4N) under motor torques tau (N).
+    """
+def elastic_dynamics_batch(model: Model, elastic: ElasticJoints, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    elastic_dynamics for every row of x (T, 4N) and tau (T, N): (T, 4N).
+    """
+def elastic_energy(model: Model, data: ElasticData, elastic: ElasticJoints, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    Total energy: kinetic, gravity and springs 1/2 (q - theta)^T K (q - theta).
+    """
+def elastic_energy_batch(model: Model, elastic: ElasticJoints, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    elastic_energy for every row of x (T, 4N): (T,).
+    """
 def forward_dynamics(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    Forward dynamics qdd = M^-1 (tau - c - g) (CRBA + Cholesky; ValueError if M is not positive definite).
+    Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (CRBA + Cholesky, every model; ValueError if M is not positive definite).
     """
 def forward_dynamics_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    Forward dynamics qdd = M^-1 (tau - c - g) (CRBA + Cholesky; ValueError if M is not positive definite). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (CRBA + Cholesky, every model; ValueError if M is not positive definite). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def forward_dynamics_stiction(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocity_threshold: typing.SupportsFloat | typing.SupportsIndex) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
+    """
+    Forward dynamics with Karnopp-type stiction: coordinates with friction slower than velocity_threshold stay stuck (qdd = 0) while the friction that holds them is within their break-away levels, else they break away; the coupled stuck set is solved exactly. Returns (qdd, friction torque, stuck flags).
+    """
+def forward_dynamics_stiction_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocity_threshold: typing.SupportsFloat | typing.SupportsIndex) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
+    """
+    Forward dynamics with Karnopp-type stiction: coordinates with friction slower than velocity_threshold stay stuck (qdd = 0) while the friction that holds them is within their break-away levels, else they break away; the coupled stuck set is solved exactly. Returns (qdd, friction torque, stuck flags). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def frame_placement(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], frame: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -195,6 +366,14 @@ def frame_placement(model: Model, data: Data, q: typing.Annotated[numpy.typing.A
 def frame_placement_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], frame: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
     Homogeneous transform (4, 4) of `frame` in the base frame at configuration q. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def friction_torque(model: Model, data: Data, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Friction torque tau_f(qd) per coordinate (zero without friction; LuGre in its steady state).
+    """
+def friction_torque_batch(model: Model, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Friction torque tau_f(qd) per coordinate (zero without friction; LuGre in its steady state). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def gravity_torque(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -214,19 +393,35 @@ def jacobian_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, num
     """
 def kinetic_energy(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
     """
-    Kinetic energy T = 1/2 qd^T M(q) qd.
+    Kinetic energy T = 1/2 qd^T (M(q) + B_m) qd.
     """
 def kinetic_energy_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    Kinetic energy T = 1/2 qd^T M(q) qd. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    Kinetic energy T = 1/2 qd^T (M(q) + B_m) qd. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def lugre_friction(model: Model, data: Data, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], z: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Friction torque with the LuGre states z: sigma0 z + sigma1 dz/dt + sigma2 v at LuGre joints, the static friction elsewhere.
+    """
+def lugre_friction_batch(model: Model, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], z: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Friction torque with the LuGre states z: sigma0 z + sigma1 dz/dt + sigma2 v at LuGre joints, the static friction elsewhere. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def lugre_state_derivative(model: Model, data: Data, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], z: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    LuGre internal dynamics dz/dt = v - sigma0 |v| z / g(v) (zero at joints without LuGre).
+    """
+def lugre_state_derivative_batch(model: Model, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], z: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    LuGre internal dynamics dz/dt = v - sigma0 |v| z / g(v) (zero at joints without LuGre). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def nonlinear_effects(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    c(q, qd) + g(q).
+    c(q, qd) + g(q), without friction.
     """
 def nonlinear_effects_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    c(q, qd) + g(q). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    c(q, qd) + g(q), without friction. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def potential_energy(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
     """
@@ -236,20 +431,28 @@ def potential_energy_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayL
     """
     Potential energy U(q) = -sum_i m_i g^T p_ci (zero at the base origin). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def reduced_elastic_model(model: Model, motor_inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Model:
+    """
+    The reduced elastic-joint model (2N coordinates (q, theta)) with motor inertias B (N,) after the gears.
+    """
 def rnea(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    Inverse dynamics tau = M(q) qdd + c(q, qd) + g(q) (RNEA).
+    Inverse dynamics tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) (RNEA), the whole model: motors and friction when configured, LuGre friction in its steady state.
     """
 def rnea_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
-    Inverse dynamics tau = M(q) qdd + c(q, qd) + g(q) (RNEA). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    Inverse dynamics tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) (RNEA), the whole model: motors and friction when configured, LuGre friction in its steady state. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
-def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Model:
+def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool) -> Model:
     """
-    A fixed-base model from a URDF file; `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0.
+    A fixed-base model from a URDF file; `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>.
     """
-def urdf_load_string(xml: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Model:
+def urdf_load_string(xml: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool) -> Model:
     """
     The same as urdf_load from URDF XML text.
+    """
+def with_rotor_bodies(model: Model, rotor_inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gear_ratio: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rotor_mass: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rotor_transverse_inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], coordinates: RotorCoordinates) -> Model:
+    """
+    A new model with one rotor body per joint, each (N,): spin inertia I_m, reduction n_r, mass and transverse inertia; rotor i is carried by the parent of body i at joint i's frame and spins about its axis.
     """
 __version__: str = '0.1.0'

@@ -1,9 +1,11 @@
-"""The robot: a kinematic tree and its rigid-body dynamics
+"""The robot: a kinematic tree, its motors and joint friction, and the dynamic model
 
-    M(q) qdd + c(q, qd) + g(q) = tau
+    (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) = tau
 
-evaluated by the C++ core. Every evaluation takes one sample, q of shape (N,), or a batch,
-q of shape (T, N) with one sample per row, evaluated in one C++ call with the GIL released.
+evaluated by the C++ core (MATH.md §1-2). B_m is the motors' reflected rotor inertia, tau_f the
+joint friction; both are zero until set_motors / set_transmission / set_friction configure them.
+Every evaluation takes one sample, q of shape (N,), or a batch, q of shape (T, N) with one sample
+per row, evaluated in one C++ call with the GIL released.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ _JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointTy
 _DH_CONVENTIONS = {"standard": _core.DHConvention.Standard, "modified": _core.DHConvention.Modified}
 _LIMIT_DEFAULTS = {"lower": -np.inf, "upper": np.inf, "velocity": np.inf, "effort": np.inf}
 _DH_KEYS = {"a", "alpha", "d", "theta", "type", "mass", "com", "inertia", "limits"}
+_FRICTION_KINDS = {"static": _core.FrictionKind.Static, "lugre": _core.FrictionKind.LuGre}
+_FORWARD_METHODS = ("auto", "aba", "cholesky")
 
 
 class Limits(NamedTuple):
@@ -28,6 +32,40 @@ class Limits(NamedTuple):
     upper: np.ndarray
     velocity: np.ndarray
     effort: np.ndarray
+
+
+class MotorSide(NamedTuple):
+    """The inertia each motor sees, I_m,i + (Gamma^-T M(q) Gamma^-1)_ii (I_m,i + m_ii(q) / n_r,i^2
+    for plain gears, MATH.md §2), and its range over a box of configurations (an estimate)."""
+
+    inertia: Optional[np.ndarray]    # (N,) at q, (T, N) for a batch; None when no q was given
+    minimum: Optional[np.ndarray]    # (N,) smallest value found for each motor (None: no search)
+    maximum: Optional[np.ndarray]    # (N,) largest value found for each motor
+    q_minimum: Optional[np.ndarray]  # (N, N): row i, the configuration of motor i's minimum
+    q_maximum: Optional[np.ndarray]  # (N, N): row i, the configuration of motor i's maximum
+
+
+class Friction(NamedTuple):
+    """Friction parameters per joint, each (N,), as set_friction takes them (model: "static" | "lugre")."""
+
+    viscous: np.ndarray
+    coulomb: np.ndarray
+    coulomb_negative: np.ndarray
+    breakaway: np.ndarray
+    stribeck_velocity: np.ndarray
+    stribeck_exponent: np.ndarray
+    smoothing: np.ndarray
+    model: list
+    sigma0: np.ndarray
+    sigma1: np.ndarray
+
+
+class StictionResult(NamedTuple):
+    """Forward dynamics with stiction: (N,) each, or (T, N) for a batch."""
+
+    qdd: np.ndarray       # joint accelerations, 0 where stuck
+    friction: np.ndarray  # the friction torque acting, the holding torque where stuck
+    stuck: np.ndarray     # bool, True where the joint is held by stiction
 
 
 def _transform(origin: Any) -> Any:
@@ -65,6 +103,22 @@ def _dh_row(row: dict, i: int) -> _core.DHRow:
         _inertia(row.get("mass", 0.0), row.get("com", (0.0, 0.0, 0.0)), row.get("inertia")),
         _joint_limits(row.get("limits"), where),
     )
+
+
+def _search_samples(lower: np.ndarray, upper: np.ndarray, samples: int, seed: int) -> np.ndarray:
+    """`samples` seeded uniform configurations in the box, its centre among them."""
+    rng = np.random.default_rng(seed)
+    Q = lower + (upper - lower) * rng.random((max(int(samples), 1), lower.size))
+    Q[0] = 0.5 * (lower + upper)
+    return Q
+
+
+def _refine(f: Callable, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> tuple:
+    """A local minimum of f (value and gradient) from q0 within the box: (q, f(q))."""
+    from scipy.optimize import minimize
+
+    result = minimize(f, q0, jac=True, method="L-BFGS-B", bounds=list(zip(lower, upper)))
+    return result.x, float(result.fun)
 
 
 class Robot:
@@ -137,13 +191,15 @@ class Robot:
 
     @classmethod
     def from_urdf(cls, path_or_xml: str | os.PathLike, root: Optional[str] = None, tip: Optional[str] = None,
-                  locked_joints: Sequence[str] = (), gravity: Sequence[float] = (0.0, 0.0, -9.81)) -> Robot:
+                  locked_joints: Sequence[str] = (), gravity: Sequence[float] = (0.0, 0.0, -9.81),
+                  friction: bool = True) -> Robot:
         """Loads a URDF file, or URDF XML text (a str starting with "<").
 
         root/tip extract the chain between two links; locked_joints are welded at position 0;
-        fixed joints are merged. Floating and planar joints are rejected.
+        fixed joints are merged. Floating and planar joints are rejected. With `friction`, each
+        joint's <dynamics damping="" friction=""> becomes viscous and Coulomb friction.
         """
-        options = (root or "", tip or "", list(locked_joints), gravity)
+        options = (root or "", tip or "", list(locked_joints), gravity, friction)
         if isinstance(path_or_xml, str) and path_or_xml.lstrip().startswith("<"):
             return cls._from_model(_core.urdf_load_string(path_or_xml, *options))
         return cls._from_model(_core.urdf_load(os.fspath(path_or_xml), *options))
@@ -172,7 +228,8 @@ class Robot:
 
     @property
     def joint_names(self) -> list[str]:
-        return self._model.joint_names
+        """The names of the N coordinates: the joint names (a coordinate map may name its own)."""
+        return self._model.coordinate_names
 
     @property
     def body_names(self) -> list[str]:
@@ -185,8 +242,13 @@ class Robot:
 
     @property
     def joint_types(self) -> list[str]:
-        """"revolute" or "prismatic" for each joint."""
-        return [t.name.lower() for t in self._model.joint_types]
+        """"revolute" or "prismatic" for each coordinate (prismatic when it moves a prismatic joint)."""
+        types = [t.name.lower() for t in self._model.joint_types]
+        if not self._model.has_coordinate_map:
+            return types
+        T = self._model.coordinate_map
+        return ["prismatic" if any(types[k] == "prismatic" for k in np.flatnonzero(T[:, j])) else "revolute"
+                for j in range(self.dof)]
 
     @property
     def gravity(self) -> np.ndarray:
@@ -200,7 +262,7 @@ class Robot:
     @property
     def limits(self) -> Limits:
         """Joint limits: .lower .upper .velocity .effort, each (N,)."""
-        limits = self._model.limits
+        limits = self._model.coordinate_limits
         return Limits(*(np.array([getattr(lim, key) for lim in limits], dtype=float) for key in _LIMIT_DEFAULTS))
 
     @property
@@ -224,6 +286,240 @@ class Robot:
     def __repr__(self) -> str:
         return f"Robot(name={self.name!r}, dof={self.dof}, end_effector={self.end_effector!r})"
 
+    # ---- per-joint inputs ----
+
+    def _per_joint(self, value: Any, name: str) -> np.ndarray:
+        """`value` as a finite (N,) float array; a scalar is repeated."""
+        v = np.asarray(value, dtype=float)
+        if v.ndim == 0:
+            v = np.full(self.dof, float(v))
+        if v.shape != (self.dof,):
+            raise ValueError(f"{name} has shape {v.shape}, expected a scalar or ({self.dof},)")
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"{name} must be finite, got {v}")
+        return v
+
+    def _torques(self, tau: Any, name: str) -> np.ndarray:
+        """`tau` as a finite (N,) or (T, N) float array."""
+        t = np.asarray(tau, dtype=float)
+        if t.ndim not in (1, 2) or t.shape[-1] != self.dof:
+            raise ValueError(f"{name} has shape {t.shape}, expected ({self.dof},) or (T, {self.dof})")
+        if not np.all(np.isfinite(t)):
+            raise ValueError(f"{name} must be finite")
+        return t
+
+    # ---- motors and transmissions (MATH.md §2) ----
+
+    def with_rotor_bodies(self, rotor_inertia: Any, gear_ratio: Any, rotor_mass: Any = 0.0,
+                          rotor_transverse_inertia: Any = None) -> Robot:
+        """A new Robot whose motor rotors are bodies: the exact rotor kinetic energy, gyroscopic
+        coupling included, where set_motors keeps only B_m (robodyn.elastic.with_rotor_bodies)."""
+        from .elastic import with_rotor_bodies
+        return with_rotor_bodies(self, rotor_inertia, gear_ratio, rotor_mass, rotor_transverse_inertia)
+
+    def set_motors(self, rotor_inertia: Any, gear_ratio: Any = 1.0) -> None:
+        """Motors behind reduction gears, one per joint: theta_m = diag(n_r) q, B_m = diag(I_m n_r^2).
+
+        rotor_inertia: I_m > 0 of each rotor about its spin axis; gear_ratio: n_r != 0 (negative
+        reverses the motor); each a scalar or (N,). mass_matrix, inverse_dynamics,
+        forward_dynamics and the kinetic energy include B_m from then on; tau = n_r tau_m.
+        """
+        n_r = self._per_joint(gear_ratio, "gear_ratio")
+        for i in np.flatnonzero(n_r == 0.0):
+            raise ValueError(f"gear_ratio of joint '{self.joint_names[i]}' must be non-zero, got 0")
+        self._model.set_motors(self._per_joint(rotor_inertia, "rotor_inertia"), np.diag(n_r))
+        self._data = None
+
+    def set_transmission(self, Gamma: Any, rotor_inertia: Any = None) -> None:
+        """A coupled transmission theta_m = Gamma q (e.g. a wrist differential): Gamma (N, N),
+        non-singular; B_m = Gamma^T diag(I_m) Gamma and tau = Gamma^T tau_m.
+
+        rotor_inertia: I_m per motor (scalar or (N,)); None keeps those of set_motors.
+        """
+        G = np.asarray(Gamma, dtype=float)
+        if G.shape != (self.dof, self.dof):
+            raise ValueError(f"Gamma has shape {G.shape}, expected ({self.dof}, {self.dof})")
+        if rotor_inertia is None and not self._model.has_motors:
+            raise ValueError("set_transmission: give rotor_inertia, or call set_motors first")
+        I_m = self.rotor_inertia if rotor_inertia is None else self._per_joint(rotor_inertia, "rotor_inertia")
+        self._model.set_motors(I_m, G)
+        self._data = None
+
+    @property
+    def transmission(self) -> np.ndarray:
+        """Gamma (N, N) of theta_m = Gamma q: diag(n_r) for plain gears, the identity without motors."""
+        return self._model.Gamma if self._model.has_motors else np.eye(self.dof)
+
+    @property
+    def rotor_inertia(self) -> np.ndarray:
+        """I_m (N,) per motor; zeros without motors."""
+        return self._model.rotor_inertia if self._model.has_motors else np.zeros(self.dof)
+
+    @property
+    def reflected_inertia(self) -> np.ndarray:
+        """B_m = Gamma^T diag(I_m) Gamma (N, N), the rotor inertia seen by the joints; zeros without motors."""
+        return self._model.B_m if self._model.has_motors else np.zeros((self.dof, self.dof))
+
+    def motor_torque(self, tau: Any) -> np.ndarray:
+        """The motor torques tau_m = Gamma^-T tau that give the joint torques tau: (N,) or (T, N)."""
+        tau = self._torques(tau, "tau")
+        return np.linalg.solve(self.transmission.T, tau.T).T
+
+    def joint_torque(self, tau_m: Any) -> np.ndarray:
+        """The joint torques tau = Gamma^T tau_m of the motor torques tau_m: (N,) or (T, N)."""
+        return self._torques(tau_m, "tau_m") @ self.transmission
+
+    def _motor_side_inertia(self, Q: np.ndarray) -> np.ndarray:
+        """diag(Gamma^-T (M(q) + B_m) Gamma^-1) = I_m + diag(Gamma^-T M(q) Gamma^-1) for each row of Q (T, N)."""
+        G_inv = np.linalg.inv(self.transmission)
+        return np.einsum("ji,tjk,ki->ti", G_inv, self.mass_matrix(Q), G_inv)
+
+    def _search_box(self, lower: Any, upper: Any) -> tuple:
+        """The box of motor_side: lower/upper when given, else the joint limits; a revolute joint
+        without limits spans a full turn (from its finite limit, or about 0)."""
+        lo = self.limits.lower if lower is None else self._per_joint(lower, "lower")
+        hi = self.limits.upper if upper is None else self._per_joint(upper, "upper")
+        for i, joint in enumerate(self.joint_types):
+            if np.isfinite(lo[i]) and np.isfinite(hi[i]):
+                continue
+            if joint != "revolute":
+                raise ValueError(f"motor_side: prismatic joint '{self.joint_names[i]}' has no limits: "
+                                 f"give lower and upper")
+            if np.isfinite(hi[i]):
+                lo[i] = hi[i] - 2.0 * np.pi
+            else:
+                lo[i] = lo[i] if np.isfinite(lo[i]) else -np.pi
+                hi[i] = lo[i] + 2.0 * np.pi
+        if np.any(lo > hi):
+            raise ValueError(f"motor_side: lower {lo} exceeds upper {hi}")
+        return lo, hi
+
+    def _motor_side_objective(self, i: int, scale: float, h: float = 1e-6) -> Callable:
+        """q -> (inertia of motor i / scale, its gradient by central differences), one batch call each."""
+        n = self.dof
+        steps = h * np.vstack([np.zeros(n), np.eye(n), -np.eye(n)])
+
+        def f(q: np.ndarray) -> tuple:
+            v = self._motor_side_inertia(q + steps)[:, i] / scale
+            return v[0], (v[1:n + 1] - v[n + 1:]) / (2.0 * h)
+
+        return f
+
+    def motor_side(self, q: Any = None, search: bool = True, lower: Any = None, upper: Any = None,
+                   samples: int = 1000, seed: int = 0) -> MotorSide:
+        """The inertia each motor sees (MATH.md §2): I_m,i + (Gamma^-T M(q) Gamma^-1)_ii, that is
+        I_m,i + m_ii(q) / n_r,i^2 for plain gears, at q ((N,) or (T, N); None: the range only) and,
+        when `search`, its minimum and maximum over a box of configurations.
+
+        The range is an estimate from a global search over the box lower..upper ((N,) each;
+        default: the joint limits, a revolute joint without limits over a full turn, a prismatic
+        one needs limits): `samples` seeded uniform configurations, then a bounded local
+        refinement (L-BFGS-B, central-difference gradients) from the best three samples of each
+        extreme. A narrow extremum can be missed; more samples search harder.
+        """
+        inertia = None
+        if q is not None:
+            inertia = self._motor_side_inertia(np.atleast_2d(q))
+            inertia = inertia[0] if np.ndim(q) == 1 else inertia
+        if not search:
+            return MotorSide(inertia, None, None, None, None)
+        lo, hi = self._search_box(lower, upper)
+        Q = _search_samples(lo, hi, samples, seed)
+        values = self._motor_side_inertia(Q)
+        n = self.dof
+        minimum, maximum, q_minimum, q_maximum = np.empty(n), np.empty(n), np.empty((n, n)), np.empty((n, n))
+        for i in range(n):
+            # the objective scaled to order one, minimised for the minimum, its negative for the maximum
+            for scale, extreme, where in ((values[:, i].max(), minimum, q_minimum),
+                                          (-values[:, i].max(), maximum, q_maximum)):
+                f = self._motor_side_objective(i, scale)
+                found = [_refine(f, Q[k], lo, hi) for k in np.argsort(values[:, i] / scale)[:3]]
+                where[i], value = min(found, key=lambda result: result[1])
+                extreme[i] = scale * value
+        return MotorSide(inertia, minimum, maximum, q_minimum, q_maximum)
+
+    # ---- joint friction (MATH.md §2) ----
+
+    def _friction_models(self, model: Any) -> list:
+        """One friction kind name per joint from a name or a sequence of names."""
+        names = [model] * self.dof if isinstance(model, str) else list(model)
+        if len(names) != self.dof:
+            raise ValueError(f"model has {len(names)} entries, expected a name or one per joint ({self.dof})")
+        for name in names:
+            if name not in _FRICTION_KINDS:
+                raise ValueError(f"friction model {name!r} is not one of {list(_FRICTION_KINDS)}")
+        return names
+
+    def set_friction(self, viscous: Any = 0.0, coulomb: Any = 0.0, coulomb_negative: Any = None,
+                     breakaway: Any = None, stribeck_velocity: Any = None, stribeck_exponent: Any = 2.0,
+                     smoothing: Any = 0.0, model: Any = "static", sigma0: Any = None, sigma1: Any = None) -> None:
+        """Friction at every joint, opposing the joint velocity v (MATH.md §2); each parameter a
+        scalar or (N,), every level a magnitude >= 0. It replaces any friction set before (from
+        the URDF too); set_friction() sets it to zero.
+
+        model "static": F_V v + (F_C + (F_S - F_C) exp(-|v / v_s|^delta)) s(v), with
+            viscous F_V, coulomb F_C for v > 0 and coulomb_negative for v < 0 (default: coulomb),
+            breakaway F_S >= F_C (the Stribeck peak and stiction level; None: no Stribeck term),
+            stribeck_velocity v_s > 0 (needed with breakaway), stribeck_exponent delta,
+            s = sgn(v), or tanh(v / smoothing) when smoothing > 0 (for simulation and optimisation).
+        model "lugre" (one internal state z per joint): dz/dt = v - sigma0 |v| z / g(v),
+            g(v) = F_C + (F_S - F_C) exp(-(v / v_s)^2), tau_f = sigma0 z + sigma1 dz/dt + F_V v
+            (viscous is sigma2); needs sigma0 > 0 and one Coulomb level (sigma1 default 0).
+        `model` may also name a kind per joint. inverse_dynamics, forward_dynamics and
+        friction_torque use the LuGre joints' steady state g(v) sgn(v) + F_V v; lugre_friction
+        and lugre_state_derivative give the dynamic model for simulation.
+        """
+        kinds = self._friction_models(model)
+        FV = self._per_joint(viscous, "viscous")
+        FC = self._per_joint(coulomb, "coulomb")
+        FC_neg = FC if coulomb_negative is None else self._per_joint(coulomb_negative, "coulomb_negative")
+        FS = self._per_joint(0.0 if breakaway is None else breakaway, "breakaway")
+        vs = self._per_joint(0.0 if stribeck_velocity is None else stribeck_velocity, "stribeck_velocity")
+        delta = self._per_joint(stribeck_exponent, "stribeck_exponent")
+        eps = self._per_joint(smoothing, "smoothing")
+        s0 = self._per_joint(0.0 if sigma0 is None else sigma0, "sigma0")
+        s1 = self._per_joint(0.0 if sigma1 is None else sigma1, "sigma1")
+        for i, kind in enumerate(kinds):
+            if kind != "lugre":
+                continue
+            where = f"LuGre friction of joint '{self.joint_names[i]}'"
+            if sigma0 is None:
+                raise ValueError(f"{where} needs sigma0 (the bristle stiffness)")
+            if delta[i] != 2.0 or eps[i] != 0.0:
+                raise ValueError(f"{where}: g(v) has the exponent 2 and no smoothing, got stribeck_exponent "
+                                 f"{delta[i]} and smoothing {eps[i]}")
+        self._model.set_friction([
+            _core.JointFriction(_FRICTION_KINDS[kinds[i]], FV[i], FC[i], FC_neg[i], FS[i], vs[i], delta[i], eps[i],
+                                s0[i], s1[i])
+            for i in range(self.dof)
+        ])
+        self._data = None
+
+    @property
+    def friction(self) -> Friction:
+        """The friction parameters per joint, as set_friction takes them (zeros without friction)."""
+        joints = self._model.friction or [_core.JointFriction()] * self.dof
+        field = {"coulomb": "coulomb_pos", "coulomb_negative": "coulomb_neg"}
+        values = {key: np.array([getattr(f, field.get(key, key)) for f in joints])
+                  for key in Friction._fields if key != "model"}
+        kinds = {kind: name for name, kind in _FRICTION_KINDS.items()}
+        return Friction(model=[kinds[f.kind] for f in joints], **values)
+
+    def friction_torque(self, qd: Any) -> np.ndarray:
+        """tau_f(qd) (N,) or (T, N): the friction torque of every joint at velocity qd (zero without
+        friction; LuGre joints in their steady state g(v) sgn(v) + F_V v)."""
+        return self._evaluate(_core.friction_torque, _core.friction_torque_batch, qd)
+
+    def lugre_state_derivative(self, qd: Any, z: Any) -> np.ndarray:
+        """dz/dt = v - sigma0 |v| z / g(v) of the LuGre states z at velocity qd: (N,) or (T, N)
+        (zero at joints with static friction, whose z is ignored)."""
+        return self._evaluate(_core.lugre_state_derivative, _core.lugre_state_derivative_batch, qd, z)
+
+    def lugre_friction(self, qd: Any, z: Any) -> np.ndarray:
+        """The friction torque with LuGre states z: sigma0 z + sigma1 dz/dt + sigma2 v at LuGre joints,
+        the static friction elsewhere: (N,) or (T, N)."""
+        return self._evaluate(_core.lugre_friction, _core.lugre_friction_batch, qd, z)
+
     # ---- evaluation ----
 
     def _evaluate(self, single: Callable, batch: Callable, q: Any, *args: Any) -> Any:
@@ -236,11 +532,14 @@ class Robot:
         return self._model.end_effector if frame is None else self._model.frame_id(frame)
 
     def inverse_dynamics(self, q: Any, qd: Any, qdd: Any) -> np.ndarray:
-        """tau = M(q) qdd + c(q, qd) + g(q) by RNEA: (N,) or (T, N)."""
+        """tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) by RNEA: (N,) or (T, N).
+
+        Motors and friction count when configured; LuGre friction in its steady state.
+        """
         return self._evaluate(_core.rnea, _core.rnea_batch, q, qd, qdd)
 
     def mass_matrix(self, q: Any) -> np.ndarray:
-        """The symmetric positive definite inertia matrix M(q) by CRBA: (N, N) or (T, N, N)."""
+        """The symmetric positive definite inertia matrix M(q) + B_m by CRBA: (N, N) or (T, N, N)."""
         return self._evaluate(_core.crba, _core.crba_batch, q)
 
     def gravity_torque(self, q: Any) -> np.ndarray:
@@ -255,16 +554,37 @@ class Robot:
         """c(q, qd) + g(q): (N,) or (T, N)."""
         return self._evaluate(_core.nonlinear_effects, _core.nonlinear_effects_batch, q, qd)
 
-    def forward_dynamics(self, q: Any, qd: Any, tau: Any, method: str = "aba") -> np.ndarray:
-        """qdd = M(q)^-1 (tau - c(q, qd) - g(q)): (N,) or (T, N).
+    def forward_dynamics(self, q: Any, qd: Any, tau: Any, method: str = "auto") -> np.ndarray:
+        """qdd = (M(q) + B_m)^-1 (tau - c(q, qd) - g(q) - tau_f(qd)): (N,) or (T, N).
 
-        method: "aba" (articulated-body algorithm, O(N)) or "cholesky" (CRBA + Cholesky of M).
+        method: "aba" (articulated-body algorithm, O(N); a tree with a diagonal B_m only),
+        "cholesky" (CRBA + Cholesky, every model) or "auto" (ABA where it applies). Friction as in
+        inverse_dynamics; forward_dynamics_stiction adds sticking at rest.
         """
-        if method == "aba":
+        if method not in _FORWARD_METHODS:
+            raise ValueError(f"forward_dynamics method {method!r} is not one of {list(_FORWARD_METHODS)}")
+        if method == "aba" or (method == "auto" and self._model.is_tree):
             return self._evaluate(_core.aba, _core.aba_batch, q, qd, tau)
-        if method == "cholesky":
-            return self._evaluate(_core.forward_dynamics, _core.forward_dynamics_batch, q, qd, tau)
-        raise ValueError(f"forward_dynamics method {method!r} is not one of ['aba', 'cholesky']")
+        return self._evaluate(_core.forward_dynamics, _core.forward_dynamics_batch, q, qd, tau)
+
+    def forward_dynamics_stiction(self, q: Any, qd: Any, tau: Any, velocity_threshold: float = 1e-4) -> StictionResult:
+        """Forward dynamics with Karnopp-type stiction: StictionResult(qdd, friction, stuck), (N,)
+        each or (T, N) for a batch.
+
+        A joint with friction whose speed |qd_i| is below velocity_threshold counts as at rest: it
+        sticks (qdd_i = 0) while the friction that holds it stays within its break-away level
+        (breakaway F_S when set, else the Coulomb level of that direction), and otherwise breaks
+        away against friction at that level, the rest-velocity limit of the friction law. Faster
+        joints move with their friction as in forward_dynamics. The stuck joints are coupled
+        through the inertia matrix: the C++ core solves the whole stuck set exactly (an active-set
+        iteration on a strictly convex problem, whose solution is unique), not joint by joint.
+        A simulation integrating qdd keeps the small velocities of stuck joints unless it zeroes them.
+        """
+        if np.ndim(q) == 2:
+            result = _core.forward_dynamics_stiction_batch(self._model, q, qd, tau, velocity_threshold)
+        else:
+            result = _core.forward_dynamics_stiction(self._model, self._workspace(), q, qd, tau, velocity_threshold)
+        return StictionResult(*result)
 
     def kinetic_energy(self, q: Any, qd: Any) -> Any:
         """T = 1/2 qd^T M(q) qd: a float or (T,)."""

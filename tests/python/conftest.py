@@ -96,9 +96,15 @@ class PinocchioOracle:
         """A Pinocchio generalized vector (or the columns of a 6 x nv matrix) in robodyn's order."""
         return x[..., self.idx_v]
 
+    def joint_friction(self, qd):
+        """The URDF <dynamics> friction as Pinocchio reads it (damping v + friction sgn v), its order."""
+        v = self.tangent(qd)
+        return self.model.damping * v + self.model.friction * np.sign(v)
+
     # ---- the quantities, named as in robodyn.Robot ----
     def inverse_dynamics(self, q, qd, qdd):
-        return self.ours(pin.rnea(self.model, self.data, self.config(q), self.tangent(qd), self.tangent(qdd)))
+        tau = pin.rnea(self.model, self.data, self.config(q), self.tangent(qd), self.tangent(qdd))
+        return self.ours(tau + self.joint_friction(qd))
 
     def mass_matrix(self, q):
         nv = self.model.nv  # eigenpy returns 1-column matrices as vectors: reshape
@@ -116,7 +122,8 @@ class PinocchioOracle:
         return self.nonlinear_effects(q, qd) - self.gravity_torque(q)
 
     def forward_dynamics(self, q, qd, tau):
-        return self.ours(pin.aba(self.model, self.data, self.config(q), self.tangent(qd), self.tangent(tau)))
+        tau = self.tangent(tau) - self.joint_friction(qd)
+        return self.ours(pin.aba(self.model, self.data, self.config(q), self.tangent(qd), tau))
 
     def kinetic_energy(self, q, qd):
         return pin.computeKineticEnergy(self.model, self.data, self.config(q), self.tangent(qd))

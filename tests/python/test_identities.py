@@ -40,7 +40,8 @@ def test_inverse_dynamics_splits_into_terms(robot, assert_close):
         q, qd, qdd = x["q"], x["qd"], x["qdd"]
         c, g = robot.coriolis(q, qd), robot.gravity_torque(q)
         assert_close("nle = c + g", robot.nonlinear_effects(q, qd), c + g)
-        assert_close("tau = M qdd + c + g", robot.inverse_dynamics(q, qd, qdd), robot.mass_matrix(q) @ qdd + c + g)
+        expected = robot.mass_matrix(q) @ qdd + c + g + robot.friction_torque(qd)
+        assert_close("tau = M qdd + c + g + tau_f", robot.inverse_dynamics(q, qd, qdd), expected)
 
 
 @pytest.mark.parametrize("method", ["aba", "cholesky"])
@@ -89,14 +90,14 @@ def test_coriolis_is_quadratic_and_passive(robot, assert_close):
 
 
 def test_power_balance(robot, assert_close):
-    # dE/dt = qd^T tau along the flow: differentiate E = T + U along the line
+    # dE/dt = qd^T (tau - tau_f) along the flow: differentiate E = T + U along the line
     # (q + t qd, qd + t qdd), whose tangent at t = 0 is the flow's (a fourth-order stencil:
     # E is orders of magnitude larger than qd^T tau on long chains)
     for x in states(robot):
         q, qd, tau = x["q"], x["qd"], x["tau"]
         qdd = robot.forward_dynamics(q, qd, tau)
         dE = derivative(lambda t: robot.kinetic_energy(q + t * qd, qd + t * qdd) + robot.potential_energy(q + t * qd))
-        assert_close("dE/dt = qd^T tau", dE, qd @ tau, tol=1e-6)
+        assert_close("dE/dt = qd^T (tau - tau_f)", dE, qd @ (tau - robot.friction_torque(qd)), tol=1e-6)
 
 
 def central_difference(f, q, h):

@@ -12,6 +12,10 @@ namespace robodyn {
 
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
+/// A coordinate in forward_dynamics_stiction: moving (dynamic friction), stuck (held at
+/// qdd = 0 by the friction it needs), or breaking away from rest in either direction.
+enum class Stick : signed char { Moving, Stuck, SlipPositive, SlipNegative };
+
 /// `Data data(model)` allocates everything; no algorithm allocates afterwards.
 /// Results live in the fields named after them; algorithms return const references.
 struct Data {
@@ -45,6 +49,9 @@ struct Data {
   VectorXd zdot;   // lugre_state_derivative
   VectorXd dT_dq;  // kinetic_energy_gradient
   VectorXd x_momentum;  // momentum_dynamics: (qd, pd)
+  std::vector<Stick> stick;  // forward_dynamics_stiction: per coordinate
+  MatrixXd M_held;           // M with the stuck coordinates held (their rows and columns: identity)
+  VectorXd tau_net, f_hold;  // tau - c - g - moving friction; the friction that holds the stuck
 
   Eigen::LLT<MatrixXd> llt;  // Cholesky factor of M in forward_dynamics
 

@@ -14,6 +14,7 @@ struct Options {
                      // the links on the path and the links welded to them by fixed joints
   std::vector<std::string> locked_joints;  // moving joints welded at position 0
   Vector3d gravity = Vector3d(0.0, 0.0, -9.81);
+  bool friction = true;  // read <dynamics damping="" friction=""> as viscous and Coulomb friction
 };
 
 /// Builds a fixed-base model from a URDF file. Fixed joints are merged; floating and

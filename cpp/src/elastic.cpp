@@ -1,0 +1,101 @@
+#include "robodyn/elastic.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "robodyn/aba.hpp"
+#include "robodyn/energy.hpp"
+#include "tree_copy.hpp"
+
+namespace robodyn {
+namespace {
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+// Throws std::invalid_argument unless the model, workspace and inputs fit N elastic joints.
+void check_sizes(const Model& model, const ElasticData& data, const ElasticJoints& elastic, const ConstVectorRef& x) {
+  const Eigen::Index N = elastic.K.size();
+  if (model.dof() != 2 * N)
+    throw std::invalid_argument("elastic joints: the model has " + std::to_string(model.dof()) +
+                                " coordinates, expected 2N = " + std::to_string(2 * N) + " (q and theta)");
+  if (data.u.size() != model.dof() || static_cast<int>(data.data.v.size()) != model.nbodies())
+    throw std::invalid_argument("elastic data was built for another model: build ElasticData(model) again");
+  if (x.size() != 4 * N)
+    throw std::invalid_argument("x has size " + std::to_string(x.size()) + ", expected 4N = " + std::to_string(4 * N));
+}
+
+}  // namespace
+
+ElasticJoints::ElasticJoints(const VectorXd& stiffness, const VectorXd& damping)
+    : K(stiffness), D(damping.size() == 0 ? VectorXd::Zero(stiffness.size()) : damping) {
+  if (K.size() == 0) throw ModelError("elastic joints: give one stiffness per joint, got none");
+  if (D.size() != K.size())
+    throw ModelError("elastic joints: " + std::to_string(K.size()) + " stiffnesses but " + std::to_string(D.size()) +
+                     " dampings");
+  for (Eigen::Index i = 0; i < K.size(); ++i) {
+    if (!std::isfinite(K[i]) || !(K[i] > 0.0))
+      throw ModelError("stiffness of joint " + std::to_string(i) + " must be finite and positive, got " + fmt(K[i]));
+    if (!std::isfinite(D[i]) || D[i] < 0.0)
+      throw ModelError("damping of joint " + std::to_string(i) + " must be finite and non-negative, got " + fmt(D[i]));
+  }
+}
+
+Model reduced_elastic_model(const Model& rigid, const VectorXd& B) {
+  if (rigid.has_coordinate_map())
+    throw ModelError("reduced_elastic_model: the model already has a coordinate map; start from a plain tree");
+  const int N = rigid.dof();
+  if (B.size() != N)
+    throw ModelError("motor inertia: give one per joint (" + std::to_string(N) + "), got " + std::to_string(B.size()));
+  Model out = detail::copy_tree(rigid, [](Model&, int) {});
+  // motor i after the links: spin inertia B_i about joint i's axis at q = 0, on the base
+  Data home(rigid);
+  forward_kinematics(rigid, home, VectorXd::Zero(N));
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(B[i]) || !(B[i] > 0.0))
+      throw ModelError("motor inertia of joint '" + rigid.joint_names[i] + "' must be finite and positive, got " +
+                       fmt(B[i]));
+    const BodyInertia spin{0.0, Vector3d::Zero(), Vector3d(B[i] / 2.0, B[i] / 2.0, B[i]).asDiagonal()};
+    out.add_body(rigid.body_names[i] + "_rotor", rigid.frames[0].name, rigid.joint_names[i] + "_motor",
+                 JointType::Revolute, Vector3d::UnitZ(), Placement{home.oR[i], home.op[i]}, spin, rigid.limits[i]);
+  }
+  detail::copy_end_effector_and_friction(rigid, out);
+  return out;
+}
+
+ElasticData::ElasticData(const Model& model)
+    : data(model), u(VectorXd::Zero(model.dof())), xdot(VectorXd::Zero(2 * model.dof())) {}
+
+const VectorXd& elastic_dynamics(const Model& model, ElasticData& data, const ElasticJoints& elastic,
+                                 const ConstVectorRef& x, const ConstVectorRef& tau) {
+  check_sizes(model, data, elastic, x);
+  const Eigen::Index N = elastic.K.size(), n = 2 * N;
+  if (tau.size() != N)
+    throw std::invalid_argument("tau has size " + std::to_string(tau.size()) + ", expected N = " + std::to_string(N));
+  // the transmission torque on the links (spring and damper), its reaction on the motors
+  data.u.head(N) = -(elastic.K.cwiseProduct(x.head(N) - x.segment(N, N)) +
+                     elastic.D.cwiseProduct(x.segment(n, N) - x.tail(N)));
+  data.u.tail(N) = tau - data.u.head(N);
+  const VectorXd& a = model.is_tree() ? aba(model, data.data, x.head(n), x.tail(n), data.u)
+                                      : forward_dynamics(model, data.data, x.head(n), x.tail(n), data.u);
+  data.xdot.head(n) = x.tail(n);
+  data.xdot.tail(n) = a;
+  return data.xdot;
+}
+
+double elastic_energy(const Model& model, ElasticData& data, const ElasticJoints& elastic, const ConstVectorRef& x) {
+  check_sizes(model, data, elastic, x);
+  const Eigen::Index N = elastic.K.size(), n = 2 * N;
+  const double T = kinetic_energy(model, data.data, x.head(n), x.tail(n));
+  const double U = potential_energy(model, data.data, x.head(n));
+  const double U_spring = 0.5 * (elastic.K.array() * (x.head(N) - x.segment(N, N)).array().square()).sum();
+  return T + U + U_spring;
+}
+
+}  // namespace robodyn

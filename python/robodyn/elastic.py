@@ -1,0 +1,260 @@
+"""Motor rotors as bodies, and robots with elastic joints (MATH.md §2-3).
+
+``with_rotor_bodies(robot, ...)`` gives the exact rotor model: rotor i is a body carried by link
+i-1 (or the base), spinning n_r,i qd_i about joint axis i, so that the kinetic energy keeps the
+rotor-link coupling that B_m = diag(I_m n_r^2) drops.
+
+``ElasticJointRobot`` puts a spring K_i (and a damper D_i) between link i and motor i:
+2N coordinates (q, theta), theta the motor positions after the reduction gears, and the state
+x = [q, theta, qd, thetad] (4N)::
+
+    M(q) qdd + c(q, qd) + g(q) + K(q - theta) + D(qd - thetad) = 0
+    B thetadd + K(theta - q) + D(thetad - qd) = tau
+
+(the reduced model; the complete model adds the rotor-link coupling S(q) thetadd and S(q)^T qdd).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, NamedTuple, Optional
+
+import numpy as np
+
+from . import _core
+from .robot import Robot
+
+__all__ = ["ElasticJointRobot", "Equilibrium", "with_rotor_bodies"]
+
+_MODELS = ("reduced", "complete")
+
+
+def _per_joint(name: str, value: Any, n: int) -> np.ndarray:
+    """`value` as a float array of n entries; a scalar is repeated."""
+    v = np.asarray(value, dtype=float)
+    if v.ndim == 0:
+        return np.full(n, float(v))
+    if v.shape != (n,):
+        raise ValueError(f"{name} must be a scalar or have one entry per joint ({n}), got shape {v.shape}")
+    return v
+
+
+def _configuration(name: str, value: Any, n: int) -> np.ndarray:
+    """`value` as a finite (n,) float array."""
+    v = np.asarray(value, dtype=float)
+    if v.shape != (n,):
+        raise ValueError(f"{name} has shape {v.shape}, expected ({n},)")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be finite, got {v}")
+    return v
+
+
+def _nonzero_gear_ratio(robot: Robot, gear_ratio: Any) -> np.ndarray:
+    n = _per_joint("gear_ratio", gear_ratio, robot.dof)
+    for i in np.flatnonzero(n == 0.0):
+        raise ValueError(f"gear_ratio of joint '{robot.joint_names[i]}' must be non-zero, got 0")
+    return n
+
+
+def _rotor_parameters(robot: Robot, rotor_inertia: Any, rotor_mass: Any, rotor_transverse_inertia: Any) -> tuple:
+    """I_m, mass and transverse inertia (N,) each; the transverse inertia defaults to I_m / 2 (a thin disc)."""
+    n = robot.dof
+    I_m = _per_joint("rotor_inertia", rotor_inertia, n)
+    mass = _per_joint("rotor_mass", rotor_mass, n)
+    transverse = I_m / 2.0 if rotor_transverse_inertia is None else _per_joint(
+        "rotor_transverse_inertia", rotor_transverse_inertia, n)
+    return I_m, mass, transverse
+
+
+def with_rotor_bodies(robot: Robot, rotor_inertia: Any, gear_ratio: Any, rotor_mass: Any = 0.0,
+                      rotor_transverse_inertia: Any = None) -> Robot:
+    """A new Robot whose motor rotors are bodies: the exact rotor kinetic energy.
+
+    Rotor i is carried by the parent of body i (link i-1 or the base), centred at joint i's
+    frame on its axis, and turns n_r,i q_i about that axis: spin inertia ``rotor_inertia`` I_m,i
+    (before the gear), ``gear_ratio`` n_r,i (non-zero), ``rotor_mass`` and
+    ``rotor_transverse_inertia`` about a diameter (default I_m / 2, a thin disc; at least I_m / 2).
+    Each is a scalar or (N,). Compared with B_m = diag(I_m n_r^2), the inertia matrix gains the
+    coupling I_m,i n_r,i z_i . z_j between rotor i and every joint j before it, and the links the
+    rotors' mass and transverse inertia. The robot keeps its N coordinates; its motors, if
+    any, are not copied (the rotor bodies replace their B_m), its friction is.
+    """
+    I_m, mass, transverse = _rotor_parameters(robot, rotor_inertia, rotor_mass, rotor_transverse_inertia)
+    n = _nonzero_gear_ratio(robot, gear_ratio)
+    model = _core.with_rotor_bodies(robot._model, I_m, n, mass, transverse, _core.RotorCoordinates.Rigid)
+    return Robot._from_model(model)
+
+
+class Equilibrium(NamedTuple):
+    """A static equilibrium of an elastic-joint robot: g(q) = K(theta - q) = tau."""
+
+    q: np.ndarray      # link positions (N,)
+    theta: np.ndarray  # motor positions (N,)
+    tau: np.ndarray    # the motor torques that hold them (N,)
+
+    @property
+    def state(self) -> np.ndarray:
+        """x = [q, theta, 0, 0] (4N)."""
+        return np.concatenate([self.q, self.theta, np.zeros(2 * self.q.size)])
+
+
+class ElasticJointRobot:
+    """A robot whose joints are elastic: N links, N motors, springs K and dampers D between them.
+
+    robot: the rigid robot (its links; a fixed-base tree without coordinate map). Its motors, if
+    any, are replaced by the elastic model's, its friction acts on the links.
+    stiffness K (> 0), motor_inertia B (> 0, after the gears: B_i = I_m,i n_r,i^2), damping D
+    (>= 0, default none): scalars or (N,).
+    model: "reduced" (De Luca/Spong: only the rotor spin enters the kinetic energy, M =
+    blockdiag(M(q), B)) or "complete" (the rotors are bodies carried by the links: the rotor-link
+    coupling S(q) and its velocity terms, rotor i with spin inertia B_i / n_r,i^2). The complete
+    model needs ``gear_ratio`` n_r and takes ``rotor_mass`` (default 0) and
+    ``rotor_transverse_inertia`` (default I_m / 2), as with_rotor_bodies.
+
+    The state is x = [q, theta, qd, thetad] (4N), theta the motor positions after the gears.
+    ``model`` (the attribute) is the 2N-coordinate Robot of (q, theta): its mass matrix, gravity,
+    energies and friction (coordinates q then theta) are those of the elastic model; ``rigid`` is
+    the robot it was built from.
+    """
+
+    def __init__(self, robot: Robot, stiffness: Any, motor_inertia: Any, damping: Any = None, model: str = "reduced",
+                 gear_ratio: Any = None, rotor_mass: Any = None, rotor_transverse_inertia: Any = None) -> None:
+        N = robot.dof
+        K = _per_joint("stiffness", stiffness, N)
+        B = _per_joint("motor_inertia", motor_inertia, N)
+        D = np.zeros(N) if damping is None else _per_joint("damping", damping, N)
+        if model == "reduced":
+            rotor_options = {"gear_ratio": gear_ratio, "rotor_mass": rotor_mass,
+                             "rotor_transverse_inertia": rotor_transverse_inertia}
+            given = sorted(name for name, value in rotor_options.items() if value is not None)
+            if given:
+                raise ValueError(f"{given} describe rotor bodies: they apply to model='complete' only")
+            core_model = _core.reduced_elastic_model(robot._model, B)
+        elif model == "complete":
+            if gear_ratio is None:
+                raise ValueError("model='complete' needs gear_ratio: rotor i has spin inertia B_i / n_r,i^2")
+            n = _nonzero_gear_ratio(robot, gear_ratio)
+            I_m, mass, transverse = _rotor_parameters(robot, B / n**2, 0.0 if rotor_mass is None else rotor_mass,
+                                                      rotor_transverse_inertia)
+            core_model = _core.with_rotor_bodies(robot._model, I_m, n, mass, transverse, _core.RotorCoordinates.Free)
+        else:
+            raise ValueError(f"model {model!r} is not one of {list(_MODELS)}")
+        self._elastic = _core.ElasticJoints(K, D)
+        self._core_model = core_model
+        self._data: Optional[_core.ElasticData] = None
+        self._motor_inertia = B
+        self._dof = N
+        self.rigid = robot
+        self.kind = model
+        self.model = Robot._from_model(core_model)
+
+    # ---- description ----
+
+    @property
+    def dof(self) -> int:
+        """N, the number of joints (the model has 2N coordinates and a 4N state)."""
+        return self._dof
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """K (N,)."""
+        return self._elastic.stiffness
+
+    @property
+    def damping(self) -> np.ndarray:
+        """D (N,)."""
+        return self._elastic.damping
+
+    @property
+    def motor_inertia(self) -> np.ndarray:
+        """B (N,), after the gears."""
+        return self._motor_inertia.copy()
+
+    def __repr__(self) -> str:
+        return f"ElasticJointRobot(model={self.kind!r}, dof={self.dof}, rigid={self.rigid.name!r})"
+
+    # ---- evaluation: x (4N,) or a batch (T, 4N) evaluated in one C++ call ----
+
+    def _workspace(self) -> _core.ElasticData:
+        if self._data is None:
+            self._data = _core.ElasticData(self._core_model)
+        return self._data
+
+    def _evaluate(self, single: Callable, batch: Callable, x: Any, *args: Any) -> Any:
+        if np.ndim(x) == 2:
+            return batch(self._core_model, self._elastic, x, *args)
+        return single(self._core_model, self._workspace(), self._elastic, x, *args)
+
+    def dynamics(self, x: Any, tau: Any) -> np.ndarray:
+        """xdot = [qd, thetad, qdd, thetadd] at x = [q, theta, qd, thetad] under motor torques tau:
+        (4N,) for x (4N,) and tau (N,), or (T, 4N) for (T, 4N) and (T, N)."""
+        return self._evaluate(_core.elastic_dynamics, _core.elastic_dynamics_batch, x, tau)
+
+    def energy(self, x: Any) -> Any:
+        """E = 1/2 v^T M v + U(q) + 1/2 (q - theta)^T K (q - theta), v = (qd, thetad): a float or
+        (T,). dE/dt = thetad^T tau - (qd - thetad)^T D (qd - thetad) without friction."""
+        return self._evaluate(_core.elastic_energy, _core.elastic_energy_batch, x)
+
+    # ---- static equilibrium ----
+
+    def _gravity(self, q: np.ndarray) -> np.ndarray:
+        """g(q), the link-side gravity torque (the motors' positions do not enter it)."""
+        return self.model.gravity_torque(np.concatenate([q, q]))[: self.dof]
+
+    def _gravity_jacobian(self, q: np.ndarray, h: float = 1e-6) -> np.ndarray:
+        """dg/dq by central differences of gravity_torque, in one batch call."""
+        N = self.dof
+        steps = np.vstack([h * np.eye(N), -h * np.eye(N)])
+        g = self.model.gravity_torque(np.tile(q, 2) + np.hstack([steps, steps]))[:, :N]
+        return (g[:N] - g[N:]).T / (2.0 * h)
+
+    def equilibrium(self, theta: Any = None, tau: Any = None, q_guess: Any = None,
+                    max_iterations: int = 50) -> Equilibrium:
+        """The static equilibrium (qd = thetad = 0) g(q) = K(theta - q) for given motor positions
+        ``theta`` or given motor torques ``tau`` (exactly one of them).
+
+        theta given: q solves g(q) + K(q - theta) = 0, by Newton's method from q = theta.
+        tau given: q solves g(q) = tau, by Newton's method from ``q_guess`` (default: the link
+        positions of the equilibrium for theta = 0), and theta = q + K^-1 tau; g(q) = tau may have
+        several solutions (one is found, usually the nearest to q_guess) or none (ValueError).
+        The Jacobian dg/dq comes from central differences of gravity_torque (analytic RNEA
+        derivatives will replace them).
+        """
+        if (theta is None) == (tau is None):
+            raise ValueError("equilibrium: give exactly one of theta (motor positions) and tau (motor torques)")
+        N, K = self.dof, self.stiffness
+        if theta is not None:
+            theta = _configuration("theta", theta, N)
+            q = self._newton(lambda q: self._gravity(q) + K * (q - theta),
+                             lambda q: self._gravity_jacobian(q) + np.diag(K), theta.copy(), K * theta,
+                             max_iterations, f"theta = {theta}")
+            return Equilibrium(q, theta, K * (theta - q))
+        tau = _configuration("tau", tau, N)
+        q0 = self.equilibrium(theta=np.zeros(N)).q if q_guess is None else _configuration("q_guess", q_guess, N)
+        q = self._newton(lambda q: self._gravity(q) - tau, self._gravity_jacobian, q0, tau, max_iterations,
+                         f"tau = {tau}")
+        return Equilibrium(q, q + tau / K, tau.copy())
+
+    def _newton(self, residual: Callable, jacobian: Callable, q: np.ndarray, load: np.ndarray, max_iterations: int,
+                what: str, max_step: float = 0.5) -> np.ndarray:
+        """q with residual(q) = 0 to rounding, by least-squares Newton steps of at most `max_step`
+        per coordinate, halved until |residual| decreases; converged when the step vanishes and
+        the residual is small beside the gravity and `load` torques."""
+        for _ in range(max_iterations):
+            r = residual(q)
+            size = np.linalg.norm(r)
+            scale = 1.0 + np.linalg.norm(self._gravity(q)) + np.linalg.norm(load)
+            if size <= 1e-15 * scale:
+                return q
+            step = np.linalg.lstsq(jacobian(q), r, rcond=None)[0]
+            step *= min(1.0, max_step / max(np.abs(step).max(), np.finfo(float).tiny))
+            for _ in range(30):
+                if np.linalg.norm(residual(q - step)) < size:
+                    break
+                step /= 2.0
+            q = q - step
+            if np.linalg.norm(step) <= 1e-14 * (1.0 + np.linalg.norm(q)):
+                if np.linalg.norm(residual(q)) <= 1e-9 * scale:
+                    return q
+                break
+        raise ValueError(f"no static equilibrium found for {what}: Newton's method did not converge "
+                         f"(|residual| = {np.linalg.norm(residual(q)):.3e})")

@@ -1,0 +1,39 @@
+"""Hand-derived models for the rotor and elastic-joint tests: the planar 2R of MATH.md §1 (vertical
+plane, relative angles) and the terms its motors add when they sit on the joint axes, rotor 1 on
+the base and rotor 2 (mass m_r2, at joint 2) on link 1:
+    T_rotors = 1/2 I_m1 (n1 w1)^2 + 1/2 m_r2 l1^2 qd1^2 + 1/2 I_m2 (qd1 + n2 w2)^2,
+with w = qd (rigid transmissions) or w = thetad (elastic joints, theta after the gears)."""
+
+import numpy as np
+
+import robodyn as rd
+
+P = dict(m1=3.0, m2=2.0, l1=0.6, l2=0.4, d1=0.25, d2=0.15, I1=0.07, I2=0.03, g0=9.81)
+
+
+def robot_2r():
+    return rd.models.planar_2r(**P)
+
+
+def rigid_2r(q, qd):
+    """M(q), c(q, qd), g(q) of the 2R, MATH.md §1."""
+    m1, m2, l1, d1, d2, I1, I2, g0 = (P[k] for k in ("m1", "m2", "l1", "d1", "d2", "I1", "I2", "g0"))
+    a1 = I1 + m1 * d1**2 + I2 + m2 * d2**2 + m2 * l1**2
+    a2, a3 = m2 * l1 * d2, I2 + m2 * d2**2
+    a4, a5 = g0 * (m1 * d1 + m2 * l1), g0 * m2 * d2
+    c1, c2, s2, c12 = np.cos(q[0]), np.cos(q[1]), np.sin(q[1]), np.cos(q[0] + q[1])
+    M = np.array([[a1 + 2 * a2 * c2, a3 + a2 * c2], [a3 + a2 * c2, a3]])
+    c = np.array([-a2 * s2 * (qd[1] ** 2 + 2 * qd[0] * qd[1]), a2 * s2 * qd[0] ** 2])
+    g = np.array([a4 * c1 + a5 * c12, a5 * c12])
+    return M, c, g
+
+
+def rotor_terms_2r(q, I_m, n, m_r):
+    """What the rotors add to the 2R: the links' inertia M_r (rotor 2's mass and spin axis inertia
+    on link 1), the rotor-link coupling S (strictly upper triangular: S_12 = I_m2 n2), the spin
+    inertias B = I_m n^2 and the gravity torque g_r of rotor 2's mass."""
+    l1, g0 = P["l1"], P["g0"]
+    M_r = np.array([[m_r[1] * l1**2 + I_m[1], 0.0], [0.0, 0.0]])
+    S = np.array([[0.0, I_m[1] * n[1]], [0.0, 0.0]])
+    g_r = np.array([g0 * m_r[1] * l1 * np.cos(q[0]), 0.0])
+    return M_r, S, I_m * n**2, g_r
