@@ -60,6 +60,10 @@ add_library(robodyn SHARED
   cpp/src/elastic.cpp
   cpp/src/stiction.cpp
   cpp/src/momentum.cpp
+  cpp/src/integrators.cpp
+  cpp/src/controllers.cpp
+  cpp/src/coriolis.cpp
+  cpp/src/regressor.cpp
   cpp/src/dh.cpp
   cpp/src/urdf.cpp
 )

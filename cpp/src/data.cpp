@@ -34,6 +34,18 @@ Data::Data(const Model& model) {
   tau_net = VectorXd::Zero(N);
   f_hold = VectorXd::Zero(N);
   llt = Eigen::LLT<MatrixXd>(N);
+  s0.assign(n, Vector6d::Zero());
+  sdot0.assign(n, Vector6d::Zero());
+  v_r.assign(n, Vector6d::Zero());
+  Ic0.assign(n, Matrix6d::Zero());
+  Bc0.assign(n, Matrix6d::Zero());
+  S = MatrixXd::Zero(N, N);
+  Mdot = MatrixXd::Zero(N, N);
+  S_tree = MatrixXd::Zero(n, n);
+  ST = MatrixXd::Zero(n, N);
+  S_qd_r = VectorXd::Zero(N);
+  Y = MatrixXd::Zero(N, 10 * n);
+  Y_tree = MatrixXd::Zero(n, 10 * n);
   q_tree = VectorXd::Zero(n);
   qd_tree = VectorXd::Zero(n);
   qdd_tree = VectorXd::Zero(n);

@@ -9,6 +9,8 @@ pybind11_add_module(_core
   bind_friction.cpp
   bind_kinematics.cpp
   bind_elastic.cpp
+  bind_analysis.cpp
+  bind_simulation.cpp
 )
 target_link_libraries(_core PRIVATE robodyn::robodyn)
 target_compile_definitions(_core PRIVATE ROBODYN_VERSION=${PROJECT_VERSION})

@@ -15,6 +15,8 @@ void bind_dynamics(py::module_& m);    // RNEA and its terms, CRBA, forward dyna
 void bind_friction(py::module_& m);    // friction torques, the LuGre state, stiction
 void bind_kinematics(py::module_& m);  // frame placements and Jacobians
 void bind_elastic(py::module_& m);     // rotor bodies, elastic joints
+void bind_analysis(py::module_& m);    // the Coriolis matrix, dM/dt, the regressor
+void bind_simulation(py::module_& m);  // controllers and the integration loop
 
 /// Throws ValueError unless `data` was built for `model` (a stale workspace would be indexed out of bounds).
 inline void check_workspace(const Model& model, const Data& data) {

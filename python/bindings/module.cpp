@@ -16,4 +16,6 @@ PYBIND11_MODULE(_core, m) {
   robodyn::python::bind_friction(m);
   robodyn::python::bind_kinematics(m);
   robodyn::python::bind_elastic(m);
+  robodyn::python::bind_analysis(m);
+  robodyn::python::bind_simulation(m);
 }

@@ -9,12 +9,13 @@ The C++ core (robodyn._core) evaluates the model; Robot is its Python face. Subm
 import importlib
 from pathlib import Path
 
-from . import _core
+from . import _core, control
 from .elastic import ElasticJointRobot, with_rotor_bodies
 from .robot import Robot
+from .simulation import simulate
 
 __version__: str = _core.__version__
-__all__ = ["ElasticJointRobot", "Robot", "__version__", "cmake_prefix", "with_rotor_bodies"]
+__all__ = ["ElasticJointRobot", "Robot", "__version__", "cmake_prefix", "control", "simulate", "with_rotor_bodies"]
 
 
 def cmake_prefix() -> str:

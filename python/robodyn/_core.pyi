@@ -10,7 +10,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BodyInertia', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'gravity_torque', 'gravity_torque_batch', 'jacobian', 'jacobian_batch', 'kinetic_energy', 'kinetic_energy_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'rnea', 'rnea_batch', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
+__all__: list[str] = ['BodyInertia', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'kinetic_energy', 'kinetic_energy_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'simulate_elastic', 'simulate_rigid', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
 class JointType(enum.Enum):
     """
     Joint type: Revolute or Prismatic.
@@ -299,6 +299,43 @@ class ElasticData:
     """
     def __init__(self, model: Model) -> None:
         ...
+class Controller:
+    """
+    A control law tau(t, x) evaluated in C++ at every integrator stage.
+    """
+class OpenLoop(Controller):
+    """
+    Open-loop torque samples tau (T, N) at times (T,).
+    """
+    def __init__(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], zero_order_hold: bool = False) -> None:
+        ...
+class PD(Controller):
+    """
+    tau = Kp (q_ref - q) - Kd qd.
+    """
+    def __init__(self, Kp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Kd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+class PDGravity(PD):
+    """
+    tau = Kp (q_ref - q) - Kd qd + g(q).
+    """
+    def __init__(self, model: Model, Kp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Kd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+class ComputedTorque(Controller):
+    """
+    tau = rnea(q, qd, qdd_d + Kd (qd_d - qd) + Kp (q_d - q)), the reference interpolated linearly.
+    """
+    def __init__(self, model: Model, Kp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Kd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+class ElasticPD(Controller):
+    """
+    tau = g(q_ref) + Kp (theta_ref - theta) - Kd thetad, theta_ref = q_ref + K^-1 g(q_ref).
+    """
+    def __init__(self, model: Model, elastic: ElasticJoints, Kp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Kd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    @property
+    def theta_ref(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
 def aba(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (ABA; ValueError unless model.is_tree).
@@ -314,6 +351,22 @@ def coriolis(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLik
 def coriolis_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Coriolis and centrifugal torque c(q, qd). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def coriolis_matrix(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The Coriolis matrix S(q, qd) of the Christoffel symbols, (N, N): c = S qd, Mdot - 2 S skew-symmetric.
+    """
+def coriolis_matrix_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The Coriolis matrix S(q, qd) of the Christoffel symbols, (N, N): c = S qd, Mdot - 2 S skew-symmetric. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def coriolis_matrix_times(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    S(q, qd) qd_r by the modified Newton-Euler recursion, O(N).
+    """
+def coriolis_matrix_times_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    S(q, qd) qd_r by the modified Newton-Euler recursion, O(N). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def crba(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -383,6 +436,10 @@ def gravity_torque_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLik
     """
     Gravity torque g(q). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def inertial_parameters(model: Model) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The 10 inertial parameters per body [m, m c, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz] in the user's body frame, I about its origin, (10 nbodies,).
+    """
 def jacobian(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], frame: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
     Jacobian (6, N) of the origin of `frame`: [v; omega] = J(q) qd, base coordinates.
@@ -415,6 +472,14 @@ def lugre_state_derivative_batch(model: Model, qd: typing.Annotated[numpy.typing
     """
     LuGre internal dynamics dz/dt = v - sigma0 |v| z / g(v) (zero at joints without LuGre). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def mass_matrix_derivative(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    dM/dt along qd, (N, N): Mdot = S + S^T.
+    """
+def mass_matrix_derivative_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    dM/dt along qd, (N, N): Mdot = S + S^T. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
 def nonlinear_effects(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     c(q, qd) + g(q), without friction.
@@ -435,6 +500,14 @@ def reduced_elastic_model(model: Model, motor_inertia: typing.Annotated[numpy.ty
     """
     The reduced elastic-joint model (2N coordinates (q, theta)) with motor inertias B (N,) after the gears.
     """
+def regressor(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The regressor Y(q, qd, qdd), (N, 10 nbodies): rigid-body inverse dynamics = Y @ inertial_parameters(model); motor inertia and friction are not part of it.
+    """
+def regressor_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The regressor Y(q, qd, qdd), (N, 10 nbodies): rigid-body inverse dynamics = Y @ inertial_parameters(model); motor inertia and friction are not part of it. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
 def rnea(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Inverse dynamics tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) (RNEA), the whole model: motors and friction when configured, LuGre friction in its steady state.
@@ -442,6 +515,14 @@ def rnea(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, n
 def rnea_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Inverse dynamics tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) (RNEA), the whole model: motors and friction when configured, LuGre friction in its steady state. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def simulate_elastic(model: Model, elastic: ElasticJoints, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t_eval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], control: typing.Any, method: str, dt: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex, atol: typing.SupportsFloat | typing.SupportsIndex, max_step: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, effort: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, progress: collections.abc.Callable | None = None) -> tuple:
+    """
+    Integrates from t = 0, x0 to every time of t_eval under control (a Controller, or a Python function f(t, x) -> tau called at every stage with the GIL). method 'rk4' (steps of at most dt) or 'rk45' (Dormand-Prince 5(4), rtol, atol, max_step, max_steps). effort: clip tau to [-effort, effort]. progress(k, T) is called after each output. Returns (x, u, energy, steps, rejected, success). Elastic: x = [q, theta, qd, thetad].
+    """
+def simulate_rigid(model: Model, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t_eval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], control: typing.Any, method: str, dt: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex, atol: typing.SupportsFloat | typing.SupportsIndex, max_step: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, effort: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, progress: collections.abc.Callable | None = None) -> tuple:
+    """
+    Integrates from t = 0, x0 to every time of t_eval under control (a Controller, or a Python function f(t, x) -> tau called at every stage with the GIL). method 'rk4' (steps of at most dt) or 'rk45' (Dormand-Prince 5(4), rtol, atol, max_step, max_steps). effort: clip tau to [-effort, effort]. progress(k, T) is called after each output. Returns (x, u, energy, steps, rejected, success). Rigid: x = [q, qd] (+ the LuGre states z).
     """
 def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool) -> Model:
     """

@@ -1,9 +1,12 @@
 """The robodyn command line.
 
-    robodyn inspect <built-in | robot.urdf> [--root R] [--tip T] [--lock J1,J2]
+    robodyn inspect <built-in | robot.urdf> [--root R] [--tip T] [--lock J1,J2] [--no-bounds]
     robodyn bench [robodyn_bench arguments]       (also the robodyn_bench console script)
+    robodyn simulate <built-in | robot.urdf> [--t-final 5] [--dt 1e-3] [--control pdgravity]
+                     [--q0 Q1,Q2,...] [--out run.csv] [--plot run.png]
 
-``inspect`` prints a robot's joints, masses, and M(q) and g(q) at its home configuration;
+``inspect`` prints a robot's joints, masses, M(q) and g(q) at its home configuration, the
+structure of M and g and the bounds on the dynamic terms (robodyn.analysis);
 ``bench`` runs the compiled microbenchmark installed with the package.
 """
 
@@ -15,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, models
+from . import _core, analysis, models
 from .robot import Robot
 
 ROBOTS_SUBDIR = Path("cmeel.prefix", "share", "example-robot-data", "robots")
@@ -124,13 +127,31 @@ def _dynamics(robot, q):
             + ["g(q) at home [N m or N]"] + _matrix(robot.gravity_torque(q)[np.newaxis, :]))
 
 
-def summary(robot, label):
-    """The text printed by `robodyn inspect`; `label` names a robot that has no name."""
+def _structure(robot):
+    gs = analysis.gravity_structure(robot)
+    return (["inertial couplings of M(q) (mij(qk, ...): depends on those q; mij: constant; 0: identically zero)"]
+            + ["  " + row for row in str(analysis.coupling_structure(robot)).splitlines()]
+            + ["", "gravity g(q)" + (": balanced, g = 0 for every q" if gs.balanced else ""), "  " + str(gs)])
+
+
+def _bounds(robot):
+    title = "bounds over the joint limits (unlimited revolute joints: a full turn; quick search, certified bounds)"
+    try:
+        bounds = analysis.dynamic_bounds(robot, samples=40)
+    except ValueError as error:
+        return [title, f"  not computed: {error}"]
+    return [title] + ["  " + row for row in str(bounds).splitlines()]
+
+
+def summary(robot, label, bounds=True):
+    """The text printed by `robodyn inspect`; `label` names a robot that has no name; `bounds`
+    adds the bounds on the dynamic terms."""
     limits = robot.limits
     q, moved = home_configuration(limits.lower, limits.upper)
     header = (f"{robot.name or label}: {robot.dof} dof, total mass {_num(robot.total_mass)} kg, "
               f"gravity ({', '.join(_num(x) for x in robot.gravity)}) m/s^2, end effector '{robot.end_effector}'")
-    sections = [[header], _joints(robot, q), _masses(robot), _home(robot, q, moved), _dynamics(robot, q)]
+    sections = [[header], _joints(robot, q), _masses(robot), _home(robot, q, moved), _dynamics(robot, q),
+                _structure(robot)] + ([_bounds(robot)] if bounds else [])
     return "\n\n".join("\n".join(lines) for lines in sections)
 
 
@@ -182,16 +203,78 @@ def bench_main(argv=None):
     os.execv(exe, [str(exe)] + bench_arguments(args, example_robots_dir()))
 
 
+# ---- simulate ----
+SIMULATION_CONTROLS = ("none", "pd", "pdgravity")
+
+
+def simulate_main(args):
+    """`robodyn simulate`: the robot from q0 (default: home) at rest under zero torque, PD or
+    PD + gravity compensation towards the home configuration (q = 0, or the mid-range of the
+    limits where 0 lies outside them), with gains scaled to the robot, Kp = omega^2 diag(M(q_ref))
+    and Kd = 2 omega diag(M(q_ref)) (critical damping of each joint alone); writes t, q, qd (, z),
+    tau and energy as CSV."""
+    from . import control, simulation
+
+    try:
+        robot = load_robot(args.robot)
+        q_ref, _ = home_configuration(robot.limits.lower, robot.limits.upper)
+        q0 = q_ref if args.q0 is None else np.array([float(v) for v in args.q0.split(",")])
+        if q0.shape != (robot.dof,):
+            raise UsageError(f"--q0 has {q0.size} values, the robot has {robot.dof} joints")
+        inertia = np.diag(robot.mass_matrix(q_ref))
+        Kp, Kd = args.omega**2 * inertia, 2.0 * args.omega * inertia
+        controller = {"none": None, "pd": control.PD(Kp, Kd, q_ref), "pdgravity": control.PDGravity(Kp, Kd, q_ref)}
+        controller = controller[args.control]
+        res = simulation.simulate(robot, np.concatenate([q0, np.zeros(robot.dof)]), args.t_final, dt=args.dt,
+                                  control=controller, method=args.method)
+    except (UsageError, ValueError) as error:
+        print(f"robodyn simulate: {error}", file=sys.stderr)
+        return 2
+    names = robot.joint_names
+    columns = (["t"] + [f"q_{n}" for n in names] + [f"qd_{n}" for n in names]
+               + [f"z_{n}" for n in names][:res.x.shape[1] - 2 * robot.dof] + [f"tau_{n}" for n in names] + ["energy"])
+    table = np.column_stack([res.t, res.x, res.u, res.energy])
+    if args.out:
+        np.savetxt(args.out, table, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
+    print(f"{robot.name or args.robot}: {args.t_final:g} s, {res.stats.steps} steps ({args.method}), control "
+          f"{args.control}; q(t_final) = [{', '.join(_num(v) for v in res.x[-1, :robot.dof])}], "
+          f"energy {_num(res.energy[0])} -> {_num(res.energy[-1])} J")
+    if args.plot:
+        try:
+            res.plot(args.plot)
+        except ImportError as error:
+            print(f"robodyn simulate: {error}", file=sys.stderr)
+            return 2
+    return 0
+
+
+def _add_simulate_parser(commands):
+    run = commands.add_parser("simulate", help="simulate a robot under zero torque, PD or PD + gravity compensation")
+    run.add_argument("robot", help=f"a built-in model ({', '.join(models.names())}) or a URDF file")
+    run.add_argument("--t-final", type=float, default=5.0, help="duration [s] (default 5)")
+    run.add_argument("--dt", type=float, default=1e-3, help="step and output interval [s] (default 1e-3)")
+    run.add_argument("--method", choices=("rk4", "rk45"), default="rk4", help="integrator (default rk4)")
+    run.add_argument("--control", choices=SIMULATION_CONTROLS, default="pdgravity",
+                     help="zero torque, PD or PD + gravity compensation towards home (default pdgravity)")
+    run.add_argument("--omega", type=float, default=10.0,
+                     help="closed-loop natural frequency [rad/s]: Kp = omega^2 M_ii, Kd = 2 omega M_ii (default 10)")
+    run.add_argument("--q0", metavar="Q1,Q2,...", help="initial joint positions, at rest (default: home)")
+    run.add_argument("--out", metavar="run.csv", help="write t, q, qd, tau, energy as CSV")
+    run.add_argument("--plot", metavar="run.png", help="plot q, tau and energy (needs matplotlib)")
+
+
 # ---- entry point ----
 def _parser():
     parser = argparse.ArgumentParser(prog="robodyn", description="Dynamics of robot manipulators.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="command")
-    show = commands.add_parser("inspect", help="summary of a robot: joints, masses, M(q) and g(q) at home")
+    show = commands.add_parser("inspect", help="summary of a robot: joints, masses, M(q) and g(q) at home, couplings, bounds")
     show.add_argument("robot", help=f"a built-in model ({', '.join(models.names())}) or a URDF file")
     show.add_argument("--root", help="URDF link where the chain starts (default: the URDF root)")
     show.add_argument("--tip", help="URDF link where the chain ends (default: the whole tree)")
     show.add_argument("--lock", default="", metavar="J1,J2", help="URDF joints welded at q = 0")
+    show.add_argument("--no-bounds", action="store_true", help="skip the bounds on the dynamic terms")
     commands.add_parser("bench", add_help=False, help="run robodyn_bench (arguments are passed through)")
+    _add_simulate_parser(commands)
     return parser
 
 
@@ -201,11 +284,13 @@ def main(argv=None):
     if argv[:1] == ["bench"]:
         return bench_main(argv[1:])
     args = _parser().parse_args(argv)
+    if args.command == "simulate":
+        return simulate_main(args)
     try:
         locked = [j for j in args.lock.split(",") if j]
         robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=locked)
     except UsageError as error:
         print(f"robodyn inspect: {error}", file=sys.stderr)
         return 2
-    print(summary(robot, args.robot))
+    print(summary(robot, args.robot, bounds=not args.no_bounds))
     return 0

@@ -554,6 +554,28 @@ class Robot:
         """c(q, qd) + g(q): (N,) or (T, N)."""
         return self._evaluate(_core.nonlinear_effects, _core.nonlinear_effects_batch, q, qd)
 
+    def coriolis_matrix(self, q: Any, qd: Any) -> np.ndarray:
+        """The Coriolis matrix S(q, qd) of the Christoffel symbols: (N, N) or (T, N, N).
+
+        c(q, qd) = S qd and Mdot - 2 S is skew-symmetric; computed by a recursion in O(N^2).
+        """
+        return self._evaluate(_core.coriolis_matrix, _core.coriolis_matrix_batch, q, qd)
+
+    def mass_matrix_derivative(self, q: Any, qd: Any) -> np.ndarray:
+        """dM/dt along qd, Mdot = S + S^T: (N, N) or (T, N, N)."""
+        return self._evaluate(_core.mass_matrix_derivative, _core.mass_matrix_derivative_batch, q, qd)
+
+    def regressor(self, q: Any, qd: Any, qdd: Any) -> np.ndarray:
+        """Y(q, qd, qdd) with the rigid-body inverse dynamics = Y @ inertial_parameters():
+        (N, 10 nbodies) or (T, N, 10 nbodies). Motor inertia B_m and friction are not part of it."""
+        return self._evaluate(_core.regressor, _core.regressor_batch, q, qd, qdd)
+
+    def inertial_parameters(self) -> np.ndarray:
+        """The 10 standard inertial parameters of each body, (10 nbodies,): body i at 10 i is
+        [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz] in its own frame (the URDF link
+        or DH frame), the inertia about that frame's origin, merged fixed links included."""
+        return _core.inertial_parameters(self._model)
+
     def forward_dynamics(self, q: Any, qd: Any, tau: Any, method: str = "auto") -> np.ndarray:
         """qdd = (M(q) + B_m)^-1 (tau - c(q, qd) - g(q) - tau_f(qd)): (N,) or (T, N).
 

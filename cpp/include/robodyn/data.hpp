@@ -55,6 +55,13 @@ struct Data {
 
   Eigen::LLT<MatrixXd> llt;  // Cholesky factor of M in forward_dynamics
 
+  // coriolis_matrix, mass_matrix_derivative, coriolis_matrix_times, regressor (coriolis.hpp, regressor.hpp)
+  std::vector<Vector6d> s0, sdot0, v_r;  // per body: S_i and dS_i/dt in base coordinates; J_i qd_r
+  std::vector<Matrix6d> Ic0, Bc0;        // per body: subtree inertia and Coriolis matrices, base coordinates
+  MatrixXd S, Mdot, S_tree, ST;          // S(q, qd), Mdot (N x N); the tree's S and S_tree T
+  VectorXd S_qd_r;                       // S(q, qd) qd_r
+  MatrixXd Y, Y_tree;                    // the regressor (N and tree_dof rows, 10 nbodies columns)
+
   // tree coordinates and terms behind a coordinate map (tree_dof), and scratch
   VectorXd q_tree, qd_tree, qdd_tree, tau_tree, tmp;
   MatrixXd M_tree, MT;  // M_tree T

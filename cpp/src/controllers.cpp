@@ -1,0 +1,157 @@
+#include "robodyn/controllers.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "robodyn/rnea.hpp"
+
+namespace robodyn {
+namespace {
+
+void check_size(const char* what, Eigen::Index size, Eigen::Index expected) {
+  if (size != expected)
+    throw std::invalid_argument(std::string(what) + " has size " + std::to_string(size) + ", expected " +
+                                std::to_string(expected));
+}
+
+void check_gain(const char* name, const MatrixXd& K, Eigen::Index N) {
+  if (K.rows() != N || K.cols() != N)
+    throw std::invalid_argument(std::string(name) + " is " + std::to_string(K.rows()) + " x " +
+                                std::to_string(K.cols()) + ", expected " + std::to_string(N) + " x " +
+                                std::to_string(N));
+}
+
+void check_gains(const MatrixXd& Kp, const MatrixXd& Kd, Eigen::Index N) {
+  check_gain("Kp", Kp, N);
+  check_gain("Kd", Kd, N);
+}
+
+}  // namespace
+
+SampledSignal::SampledSignal(const VectorXd& times, const MatrixXd& values, Interpolation interpolation)
+    : times_(times), values_(values), interpolation_(interpolation) {
+  if (times.size() < 1) throw std::invalid_argument("a sampled signal needs at least one sample");
+  check_size("the sample times", times.size(), values.rows());
+  for (Eigen::Index k = 1; k < times.size(); ++k)
+    if (!(times[k] > times[k - 1])) throw std::invalid_argument("the sample times must increase strictly");
+  if (!times.allFinite() || !values.allFinite()) throw std::invalid_argument("the samples must be finite");
+}
+
+void SampledSignal::evaluate(double t, VectorRef y) const {
+  const Eigen::Index T = times_.size();
+  if (t <= times_[0]) {
+    y = values_.row(0).transpose();
+    return;
+  }
+  if (t >= times_[T - 1]) {
+    y = values_.row(T - 1).transpose();
+    return;
+  }
+  // the interval [t_k, t_k+1) that holds t
+  const Eigen::Index k = std::upper_bound(times_.data(), times_.data() + T, t) - times_.data() - 1;
+  if (interpolation_ == Interpolation::ZeroOrderHold) {
+    y = values_.row(k).transpose();
+    return;
+  }
+  const double s = (t - times_[k]) / (times_[k + 1] - times_[k]);
+  y = ((1.0 - s) * values_.row(k) + s * values_.row(k + 1)).transpose();
+}
+
+OpenLoop::OpenLoop(const VectorXd& times, const MatrixXd& tau, Interpolation interpolation)
+    : tau_samples_(times, tau, interpolation), tau_(tau.cols()) {}
+
+const VectorXd& OpenLoop::torque(double t, const ConstVectorRef&) {
+  tau_samples_.evaluate(t, tau_);
+  return tau_;
+}
+
+PD::PD(const MatrixXd& Kp, const MatrixXd& Kd, const VectorXd& q_ref)
+    : Kp_(Kp), Kd_(Kd), q_ref_(q_ref), error_(q_ref.size()), tau_(q_ref.size()) {
+  check_gains(Kp, Kd, q_ref.size());
+}
+
+const VectorXd& PD::torque(double, const ConstVectorRef& x) {
+  const Eigen::Index N = q_ref_.size();
+  error_ = q_ref_ - x.head(N);
+  tau_.noalias() = Kp_ * error_;
+  tau_.noalias() -= Kd_ * x.segment(N, N);
+  return tau_;
+}
+
+PDGravity::PDGravity(const Model& model, const MatrixXd& Kp, const MatrixXd& Kd, const VectorXd& q_ref)
+    : PD(Kp, Kd, q_ref), model_(&model), data_(model) {
+  check_size("q_ref", q_ref.size(), model.dof());
+}
+
+const VectorXd& PDGravity::torque(double t, const ConstVectorRef& x) {
+  PD::torque(t, x);
+  tau_ += gravity_torque(*model_, data_, x.head(q_ref_.size()));
+  return tau_;
+}
+
+ComputedTorque::ComputedTorque(const Model& model, const MatrixXd& Kp, const MatrixXd& Kd, const VectorXd& times,
+                               const MatrixXd& q_d, const MatrixXd& qd_d, const MatrixXd& qdd_d)
+    : model_(&model), data_(model), Kp_(Kp), Kd_(Kd), q_d_(times, q_d), qd_d_(times, qd_d), qdd_d_(times, qdd_d),
+      q_ref_(model.dof()), qd_ref_(model.dof()), v_(model.dof()) {
+  check_gains(Kp, Kd, model.dof());
+  check_size("the reference q_d columns", q_d.cols(), model.dof());
+  check_size("the reference qd_d columns", qd_d.cols(), model.dof());
+  check_size("the reference qdd_d columns", qdd_d.cols(), model.dof());
+}
+
+const VectorXd& ComputedTorque::torque(double t, const ConstVectorRef& x) {
+  const Eigen::Index N = model_->dof();
+  q_d_.evaluate(t, q_ref_);
+  qd_d_.evaluate(t, qd_ref_);
+  qdd_d_.evaluate(t, v_);
+  // the outer loop: v = qdd_d + Kd (qd_d - qd) + Kp (q_d - q)
+  q_ref_ -= x.head(N);
+  qd_ref_ -= x.segment(N, N);
+  v_.noalias() += Kd_ * qd_ref_;
+  v_.noalias() += Kp_ * q_ref_;
+  return rnea(*model_, data_, x.head(N), x.segment(N, N), v_);
+}
+
+ElasticPD::ElasticPD(const Model& model, const ElasticJoints& elastic, const MatrixXd& Kp, const MatrixXd& Kd,
+                     const VectorXd& q_ref)
+    : Kp_(Kp), Kd_(Kd), error_(q_ref.size()), tau_(q_ref.size()) {
+  const Eigen::Index N = elastic.K.size();
+  check_size("the elastic model's coordinates", model.dof(), 2 * N);
+  check_size("q_ref", q_ref.size(), N);
+  check_gains(Kp, Kd, N);
+  // gravity acts on the links alone: g(q_ref) from the (q, theta) model at theta = q_ref
+  Data data(model);
+  VectorXd q_theta(2 * N);
+  q_theta << q_ref, q_ref;
+  g_ref_ = gravity_torque(model, data, q_theta).head(N);
+  theta_ref_ = q_ref + g_ref_.cwiseQuotient(elastic.K);
+}
+
+const VectorXd& ElasticPD::torque(double, const ConstVectorRef& x) {
+  const Eigen::Index N = tau_.size();
+  error_ = theta_ref_ - x.segment(N, N);
+  tau_ = g_ref_;
+  tau_.noalias() += Kp_ * error_;
+  tau_.noalias() -= Kd_ * x.segment(3 * N, N);
+  return tau_;
+}
+
+Saturation::Saturation(Controller& inner, const VectorXd& limit) : inner_(&inner), limit_(limit), tau_(limit.size()) {
+  if ((limit.array() <= 0.0).any()) throw std::invalid_argument("the torque limits must be positive");
+}
+
+const VectorXd& Saturation::torque(double t, const ConstVectorRef& x) {
+  const VectorXd& tau = inner_->torque(t, x);
+  check_size("the controller's torque", tau.size(), limit_.size());
+  tau_ = tau.cwiseMax(-limit_).cwiseMin(limit_);
+  return tau_;
+}
+
+VectorXd effort_limits(const Model& model) {
+  VectorXd limit(model.dof());
+  for (int i = 0; i < model.dof(); ++i) limit[i] = model.coordinate_limits[i].effort;
+  return limit;
+}
+
+}  // namespace robodyn

@@ -1,0 +1,467 @@
+"""Analysis of the dynamic model (MATH.md §1): inertial couplings, gravity structure, static
+balancing and bounds on the dynamic terms.
+
+Structure is decided from derivatives at generic configurations. Every entry of M(q) and g(q) is
+a real-analytic function of q: products of the sines and cosines of the revolute coordinates
+(trigonometric polynomials) and polynomials of degree <= 2 in the prismatic ones, composed with
+the affine coordinate map q_tree = T q + q0 when there is one. A real-analytic function that is
+not identically zero vanishes only on a set of measure zero, so at a configuration drawn from a
+continuous distribution it is non-zero with probability one; a derivative dM_ij/dq_k that is
+negligible at several independent random configurations is identically zero. This is exact
+with probability one, unlike guessing from the values of M itself.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from .robot import Robot
+
+__all__ = ["Bound", "CouplingStructure", "Counterweight", "DynamicBounds", "GravityStructure", "certified_bounds",
+           "coupling_structure", "counterweight", "dynamic_bounds", "gravity_structure"]
+
+#: Relative tolerance of the structure tests: round-off in M, Mdot and g is ~1e-15 of their
+#: scale and ~1e-12 in the central differences of g (step 1e-4; their truncation error is zero
+#: for an entry that does not depend on q_k); a dependence weaker than 1e-9 of the scale is
+#: treated as none, far above round-off and far below any physical coupling.
+RELATIVE_TOLERANCE = 1e-9
+_STEP = 1e-4
+
+
+def generic_configurations(robot: Robot, samples: int = 8, seed: int = 0) -> np.ndarray:
+    """`samples` random configurations (samples, N): revolute coordinates uniform over a full turn,
+    prismatic ones within their limits (or within +-1 m without limits)."""
+    rng = np.random.default_rng(seed)
+    lo, hi = robot.limits.lower, robot.limits.upper
+    prismatic = np.array([t == "prismatic" for t in robot.joint_types])
+    bounded = prismatic & np.isfinite(lo) & np.isfinite(hi)
+    lower = np.where(prismatic, np.where(bounded, lo, -1.0), -np.pi)
+    upper = np.where(prismatic, np.where(bounded, hi, 1.0), np.pi)
+    return lower + (upper - lower) * rng.random((samples, robot.dof))
+
+
+def _coordinate_steps(Q: np.ndarray, h: float) -> np.ndarray:
+    """Q shifted by +h and -h along each coordinate: (2, N, T, N), [sign, k, t, :]."""
+    E = h * np.eye(Q.shape[1])
+    return np.stack([Q[None] + E[:, None], Q[None] - E[:, None]])
+
+
+def mass_matrix_partials(robot: Robot, Q: np.ndarray) -> np.ndarray:
+    """dM/dq_k = Mdot(q, e_k) (robot.mass_matrix_derivative, analytic) at each configuration of
+    Q (T, N): (T, N, N, N) indexed [t, k, i, j]."""
+    T, n = Q.shape
+    E = np.repeat(np.eye(n), T, axis=0)  # row k T + t: e_k
+    Mdot = robot.mass_matrix_derivative(np.tile(Q, (n, 1)), E)
+    return Mdot.reshape(n, T, n, n).transpose(1, 0, 2, 3)
+
+
+def gravity_partials(robot: Robot, Q: np.ndarray) -> np.ndarray:
+    """dg/dq_k at each configuration of Q (T, N) by central differences: (T, N, N) indexed [t, k, i]."""
+    T, n = Q.shape
+    plus, minus = _coordinate_steps(Q, _STEP)
+    g = robot.gravity_torque(np.concatenate([plus, minus]).reshape(-1, n)).reshape(2, n, T, n)
+    return ((g[0] - g[1]) / (2.0 * _STEP)).transpose(1, 0, 2)
+
+
+def _coordinate_list(ks) -> str:
+    return ", ".join(f"q{k + 1}" for k in sorted(ks))
+
+
+def _entry(name: str, depends_on: set, is_zero: bool) -> str:
+    """"0", "m12" (constant) or "m12(q2, q3)"."""
+    if is_zero:
+        return "0"
+    return f"{name}({_coordinate_list(depends_on)})" if depends_on else name
+
+
+@dataclass(frozen=True)
+class CouplingStructure:
+    """Which coordinates each entry of M(q) depends on (0-based indices), and which entries are
+    identically zero or constant. str() prints the lecture's table (upper triangle; "." below the
+    diagonal, M being symmetric)."""
+
+    depends_on: list      # depends_on[i][j]: set of k with dM_ij/dq_k not identically zero
+    is_zero: np.ndarray   # (N, N) bool, M_ij = 0 for every q
+    is_constant: np.ndarray  # (N, N) bool, M_ij independent of q
+
+    @property
+    def is_diagonal(self) -> bool:
+        return bool(np.all(self.is_zero | np.eye(len(self.is_zero), dtype=bool)))
+
+    @property
+    def is_constant_matrix(self) -> bool:
+        """M constant: the Coriolis and centrifugal terms vanish identically."""
+        return bool(self.is_constant.all())
+
+    def __str__(self) -> str:
+        n = len(self.depends_on)
+        sep = "" if n < 10 else ","
+        cells = [["." if j < i else _entry(f"m{i + 1}{sep}{j + 1}", self.depends_on[i][j], self.is_zero[i, j])
+                  for j in range(n)] for i in range(n)]
+        width = max(len(cell) for row in cells for cell in row)
+        return "\n".join("  ".join(cell.ljust(width) for cell in row).rstrip() for row in cells)
+
+
+def coupling_structure(robot: Robot, samples: int = 8, seed: int = 0) -> CouplingStructure:
+    """The inertial-coupling structure of M(q) (MATH.md §1, the lecture's first slide).
+
+    dM/dq_k is evaluated at `samples` random configurations (generic_configurations) with the
+    analytic Mdot(q, e_k). M_ij depends on q_k when |dM_ij/dq_k| exceeds RELATIVE_TOLERANCE *
+    sqrt(max M_ii max M_jj) at one of them (the scale of M_ij, which |M_ij| <= sqrt(M_ii M_jj)
+    bounds); it is zero when it depends on no coordinate and |M_ij| stays below the same
+    tolerance. Since each entry and each derivative is real-analytic in q (module docstring),
+    an entry that is not identically constant has a non-zero derivative at almost every
+    configuration, so the answer is exact with probability one; several samples guard against
+    configurations that are merely close to a zero of a derivative. Rotors (set_motors,
+    with_rotor_bodies) and coordinate maps need no special case: they are part of M.
+    """
+    Q = generic_configurations(robot, samples, seed)
+    M = robot.mass_matrix(Q)
+    dM = mass_matrix_partials(robot, Q)
+    diag = np.abs(np.diagonal(M, axis1=1, axis2=2)).max(axis=0)
+    tol = RELATIVE_TOLERANCE * np.sqrt(np.outer(diag, diag))
+    dependent = np.abs(dM).max(axis=0) > tol[None]  # [k, i, j]
+    n = robot.dof
+    depends_on = [[set(np.flatnonzero(dependent[:, i, j]).tolist()) for j in range(n)] for i in range(n)]
+    is_constant = ~dependent.any(axis=0)
+    is_zero = is_constant & (np.abs(M).max(axis=0) <= tol)
+    return CouplingStructure(depends_on, is_zero, is_constant)
+
+
+@dataclass(frozen=True)
+class GravityStructure:
+    """Which coordinates each g_i(q) depends on (0-based), which entries vanish or are constant;
+    balanced: g = 0 for every q."""
+
+    depends_on: list         # depends_on[i]: set of k with dg_i/dq_k not identically zero
+    is_zero: np.ndarray      # (N,) bool
+    is_constant: np.ndarray  # (N,) bool
+
+    @property
+    def balanced(self) -> bool:
+        return bool(self.is_zero.all())
+
+    def __str__(self) -> str:
+        n = len(self.depends_on)
+        return "  ".join(_entry(f"g{i + 1}", self.depends_on[i], self.is_zero[i]) for i in range(n))
+
+
+def moment_scale(robot: Robot, Q: np.ndarray) -> float:
+    """sum_b m_b (1 m + max over Q of |p_b|), p_b the origin of body b: the size of the first
+    mass moments (kg m) and masses (kg) if nothing cancelled."""
+    reach = [np.linalg.norm(robot.frame_placement(Q, body)[:, :3, 3], axis=1).max() for body in robot.body_names]
+    return float(np.dot(robot.masses, 1.0 + np.array(reach)))
+
+
+def gravity_scale(robot: Robot, Q: np.ndarray) -> float:
+    """|g0| moment_scale: the size of the gravity torques (N m) and forces (N) if nothing cancelled."""
+    return float(np.linalg.norm(robot.gravity)) * moment_scale(robot, Q)
+
+
+def gravity_structure(robot: Robot, samples: int = 8, seed: int = 0) -> GravityStructure:
+    """The structure of g(q): the coordinates each g_i depends on, zero and constant entries.
+
+    As coupling_structure, from dg/dq_k at `samples` random configurations; the core has no
+    analytic dg/dq, so it is taken by central differences (step 1e-4: an entry independent of
+    q_k gives exactly its round-off, ~1e-12 of the scale). The tolerance is RELATIVE_TOLERANCE
+    times gravity_scale, a scale that does not shrink when gravity is balanced: a balanced robot
+    has g = 0 up to round-off and every g_i is reported zero.
+    """
+    Q = generic_configurations(robot, samples, seed)
+    tol = RELATIVE_TOLERANCE * gravity_scale(robot, Q)
+    dependent = np.abs(gravity_partials(robot, Q)).max(axis=0) > tol  # [k, i]
+    n = robot.dof
+    depends_on = [set(np.flatnonzero(dependent[:, i]).tolist()) for i in range(n)]
+    is_constant = ~dependent.any(axis=0)
+    is_zero = is_constant & (np.abs(robot.gravity_torque(Q)).max(axis=0) <= tol)
+    return GravityStructure(depends_on, is_zero, is_constant)
+
+
+# ---- static balancing (the lecture's "distribution of masses") ----
+@dataclass(frozen=True)
+class Counterweight:
+    """A point mass `mass` at `position` (3,) in the frame of `link`."""
+
+    link: str
+    mass: float
+    position: np.ndarray
+
+
+def _joint_axis(robot: Robot, q: np.ndarray, i: int) -> np.ndarray:
+    """The axis of revolute joint i in the base frame at q (the angular column of its body's Jacobian)."""
+    return robot.jacobian(q, frame=robot.body_names[i])[3:, i]
+
+
+def carried_moment(robot: Robot, link: str, q: np.ndarray) -> np.ndarray:
+    """w = sum_b m_b (p_b - o) over the bodies b that the joint of `link` carries (its own and all
+    beyond), p_b their CoMs and o the joint's origin, without its component along the joint axis:
+    (3,) in the frame of `link` at q. From the gravity torque g_i = -(g x a_i) . w of joint i
+    with gravity along two directions normal to the axis a_i (robot.gravity is set to them and
+    restored)."""
+    i = robot.body_names.index(link)
+    a = _joint_axis(robot, q, i)
+    e1 = np.cross(a, np.eye(3)[np.argmin(np.abs(a))])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(a, e1)
+    gravity = robot.gravity
+    try:
+        # g x a = -e2 for g = e1, and e1 for g = e2
+        robot.gravity = e1
+        w2 = robot.gravity_torque(q)[i]
+        robot.gravity = e2
+        w1 = -robot.gravity_torque(q)[i]
+    finally:
+        robot.gravity = gravity
+    R = robot.frame_placement(q, link)[:3, :3]
+    return R.T @ (w1 * e1 + w2 * e2)
+
+
+def counterweight(robot: Robot, link: str, direction=None, distance: Optional[float] = None,
+                  mass: Optional[float] = None, samples: int = 4, seed: int = 0) -> Counterweight:
+    """The point mass on `link` that brings the combined CoM of everything its joint carries onto
+    the joint axis (static balancing by the distribution of masses, MATH.md §1): the gravity
+    torque of that joint then no longer depends on the configuration of what it carries, and
+    vanishes when the joint carries only balanced links.
+
+    The counterweight sits at distance r along `direction` ((3,) in the frame of `link`, normal to
+    the joint axis; default: opposite the carried CoM, the link's extension beyond its joint), with
+    mass m_c r = |w| (carried_moment). Give either `distance` (r) or `mass` (m_c). The carried CoM
+    must be fixed in the link's frame (checked at `samples` random configurations): balance the
+    links carried first, from the tip back. Tree models without a coordinate map only.
+    """
+    if (distance is None) == (mass is None):
+        raise ValueError("counterweight: give exactly one of distance and mass")
+    if robot._model.has_coordinate_map:
+        raise ValueError("counterweight: needs a robot without a coordinate map (one coordinate per joint)")
+    if link not in robot.body_names:
+        raise ValueError(f"counterweight: unknown link {link!r}, expected one of {robot.body_names}")
+    if robot.joint_types[robot.body_names.index(link)] != "revolute":
+        raise ValueError(f"counterweight: the joint of {link!r} is not revolute")
+    Q = generic_configurations(robot, samples, seed)
+    w = [carried_moment(robot, link, q) for q in Q]
+    if np.ptp(w, axis=0).max() > RELATIVE_TOLERANCE * moment_scale(robot, Q):
+        raise ValueError(f"counterweight: the CoM carried by {link!r} moves with the joints beyond it; "
+                         f"balance the links it carries first")
+    w = np.mean(w, axis=0)
+    u = -w / np.linalg.norm(w) if direction is None else np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    if np.linalg.norm(np.cross(u, -w)) > 1e-9 * np.linalg.norm(w) or np.dot(u, w) > 0:
+        raise ValueError(f"counterweight: direction {u} does not balance {link!r}; "
+                         f"it must point along {-w / np.linalg.norm(w)}")
+    moment = np.linalg.norm(w)
+    r = moment / mass if distance is None else float(distance)
+    return Counterweight(link, float(moment / r), r * u)
+
+
+# ---- bounds on the dynamic terms (MATH.md §1, "Bounds") ----
+@dataclass(frozen=True)
+class Bound:
+    """One constant of the lecture's bounds: `estimate` found by a global search and attained at
+    `q`, and `certified`, a bound on the other side of the true value (above it for k1, k4, k6;
+    below it for k0), so that estimate <= true <= certified (k0: certified <= true <= estimate)."""
+
+    estimate: float
+    certified: float
+    q: np.ndarray
+
+
+@dataclass(frozen=True)
+class DynamicBounds:
+    """k0 <= ||M(q)|| <= k1, ||S(q, qd)|| <= k4 ||qd||, ||g(q)|| <= k6 over the box q_min..q_max
+    (induced 2-norms). Within a box the growth terms vanish: k2 = k3 = k5 = k7 = 0."""
+
+    k0: Bound
+    k1: Bound
+    k4: Bound
+    k6: Bound
+    q_min: np.ndarray
+    q_max: np.ndarray
+    k2: float = 0.0
+    k3: float = 0.0
+    k5: float = 0.0
+    k7: float = 0.0
+
+    def __str__(self) -> str:
+        rows = [("k0", "min lambda_min(M)", self.k0), ("k1", "max lambda_max(M)", self.k1),
+                ("k4", "max ||S|| / ||qd||", self.k4), ("k6", "max ||g||", self.k6)]
+        return "\n".join(f"{k} = {b.estimate:.6g}  ({what}; certified {'>=' if k == 'k0' else '<='} "
+                         f"{b.certified:.6g})" for k, what, b in rows)
+
+
+def _box(robot: Robot, q_min, q_max) -> tuple:
+    """The search box: q_min/q_max when given, else the limits; unlimited revolute joints over
+    [-pi, pi]; unlimited prismatic joints are refused (their terms grow without bound)."""
+    lo = np.array(robot.limits.lower if q_min is None else q_min, dtype=float)
+    hi = np.array(robot.limits.upper if q_max is None else q_max, dtype=float)
+    if lo.shape != (robot.dof,) or hi.shape != (robot.dof,):
+        raise ValueError(f"q_min and q_max must have shape ({robot.dof},), got {lo.shape} and {hi.shape}")
+    for i, kind in enumerate(robot.joint_types):
+        if np.isfinite(lo[i]) and np.isfinite(hi[i]):
+            continue
+        if kind == "prismatic":
+            raise ValueError(f"dynamic_bounds: prismatic joint '{robot.joint_names[i]}' has no limits: give q_min "
+                             f"and q_max")
+        lo[i], hi[i] = -np.pi, np.pi
+    if np.any(lo > hi):
+        raise ValueError(f"dynamic_bounds: q_min {lo} exceeds q_max {hi}")
+    return lo, hi
+
+
+def _search(f, lo: np.ndarray, hi: np.ndarray, samples: int, seed: int, starts: int = 2, first=None) -> tuple:
+    """The maximum of f over the box and where: seeded uniform samples (the first one `first`,
+    default the centre), then a bounded local refinement (L-BFGS-B, difference gradients) from
+    the best `starts`."""
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(seed)
+    Q = lo + (hi - lo) * rng.random((samples, lo.size))
+    Q[0] = 0.5 * (lo + hi) if first is None else first
+    values = np.array([f(q) for q in Q])
+    best_q, best = Q[np.argmax(values)], values.max()
+    for k in np.argsort(-values)[:starts]:
+        result = minimize(lambda q: -f(q), Q[k], method="L-BFGS-B", bounds=list(zip(lo, hi)),
+                          options=dict(maxiter=20))
+        if -result.fun > best:
+            best_q, best = result.x, -float(result.fun)
+    return best, best_q
+
+
+def _coriolis_gain(robot: Robot, q: np.ndarray, starts: np.ndarray, iterations: int = 30) -> tuple:
+    """(max ||S(q, qd)||_2 over unit qd found from the unit vectors `starts`, the maximising qd)."""
+    n = robot.dof
+    C = robot.coriolis_matrix(np.tile(q, (n, 1)), np.eye(n))  # C[i] = S(q, e_i)
+    best, best_qd = -1.0, starts[0]
+    for qd in starts:
+        for _ in range(iterations):
+            U, _, Vt = np.linalg.svd(np.tensordot(qd, C, axes=1))
+            w = np.einsum("k,ikj,j->i", U[:, 0], C, Vt[0])
+            if not np.any(w):
+                break
+            qd = w / np.linalg.norm(w)
+        gain = float(np.linalg.norm(np.tensordot(qd, C, axes=1), 2))
+        if gain > best:
+            best, best_qd = gain, qd
+    return best, best_qd
+
+
+def coriolis_gain(robot: Robot, q: np.ndarray) -> float:
+    """max over unit qd of ||S(q, qd)||_2: S = sum_i qd_i C_i is linear in qd, so the maximum of
+    the trilinear form u^T S(q, qd) v over unit u, v, qd is sought by alternating maximisation
+    (a higher-order power iteration, monotone but local) from each coordinate direction and 2N
+    seeded random ones, keeping the best."""
+    n = robot.dof
+    starts = np.vstack([np.eye(n), np.random.default_rng(0).normal(size=(2 * n, n))])
+    return _coriolis_gain(robot, q, starts / np.linalg.norm(starts, axis=1)[:, None])[0]
+
+
+def _coriolis_search(robot: Robot, lo: np.ndarray, hi: np.ndarray, samples: int, seed: int) -> tuple:
+    """k4 and where: coriolis_gain at seeded samples, then a local refinement in q that follows
+    the best sample's maximising qd (one warm start, so each step costs one power iteration)."""
+    value, q = _search(lambda q: coriolis_gain(robot, q), lo, hi, samples, seed, starts=0)
+    n = robot.dof
+    starts = np.vstack([np.eye(n), np.random.default_rng(0).normal(size=(2 * n, n))])
+    _, qd = _coriolis_gain(robot, q, starts / np.linalg.norm(starts, axis=1)[:, None])
+    refined, q_refined = _search(lambda x: _coriolis_gain(robot, x, qd[None], iterations=5)[0], lo, hi, 1, seed,
+                                 starts=1, first=q)
+    return (refined, q_refined) if refined > value else (value, q)
+
+
+def dynamic_bounds(robot: Robot, q_min=None, q_max=None, samples: int = 200, seed: int = 0) -> DynamicBounds:
+    """The lecture's k0, k1, k4, k6 over the box q_min..q_max ((N,) each; default the joint
+    limits, an unlimited revolute joint over a full turn; an unlimited prismatic joint needs
+    q_min/q_max), with the configurations that attain them and certified bounds.
+
+    Estimates: a global search (`samples` seeded configurations, then local refinement with
+    scipy.optimize); for k4 the inner maximum over unit qd is coriolis_gain. An estimate can only
+    miss the extreme, never overshoot it: estimate <= true value (>= for k0).
+    Certified bounds (per-body terms, see certified_bounds): true value <= certified (>= for k0).
+    """
+    lo, hi = _box(robot, q_min, q_max)
+
+    def eig(q: np.ndarray, k: int) -> float:
+        return float(np.linalg.eigvalsh(robot.mass_matrix(q))[k])
+
+    k0, q0 = _search(lambda q: -eig(q, 0), lo, hi, samples, seed)
+    k1, q1 = _search(lambda q: eig(q, -1), lo, hi, samples, seed)
+    k6, q6 = _search(lambda q: float(np.linalg.norm(robot.gravity_torque(q))), lo, hi, samples, seed)
+    k4, q4 = _coriolis_search(robot, lo, hi, max(samples // 4, 1), seed)
+    c0, c1, c4, c6 = certified_bounds(robot, lo, hi)
+    return DynamicBounds(Bound(-k0, c0, q0), Bound(k1, c1, q1), Bound(k4, c4, q4), Bound(k6, c6, q6), lo, hi)
+
+
+def _body_inertias(robot: Robot) -> tuple:
+    """Per body: mass m_b, CoM c_b (3,) in its frame and the largest principal moment about the CoM."""
+    P = robot.inertial_parameters().reshape(-1, 10)
+    m = P[:, 0]
+    c = np.divide(P[:, 1:4], m[:, None], out=np.zeros((len(m), 3)), where=m[:, None] > 0)
+    iota = []
+    for mb, cb, (xx, xy, xz, yy, yz, zz) in zip(m, c, P[:, 4:]):
+        I_o = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        iota.append(max(np.linalg.eigvalsh(I_o - mb * (cb @ cb * np.eye(3) - np.outer(cb, cb)))[-1], 0.0))
+    return m, c, np.array(iota)
+
+
+def carried_distances(robot: Robot, lo: np.ndarray, hi: np.ndarray) -> tuple:
+    """(carries, rho), (N, nbodies) each: carries[i, b] when joint i moves body b, and then
+    rho[i, b] >= |p_c,b - o_i| over the box (0 elsewhere), o_i a point of the axis of revolute
+    joint i (the origin of body i for a prismatic joint).
+
+    Along the path i = j_0, j_1, ..., j_m = b, each step o_{j_k+1} - o_{j_k} has a fixed length
+    when joint j_k+1 is revolute (o_{j_k+1} lies on its axis, fixed in both bodies it joins) and
+    grows at most by the half-stroke of a prismatic joint from the centre of the box, where it is
+    measured; p_c,b - o_b is fixed in body b. A tree without a coordinate map."""
+    q = 0.5 * (lo + hi)
+    _, c, _ = _body_inertias(robot)
+    n = robot.dof
+    carries = np.zeros((n, n), dtype=bool)  # carries[i, b]: joint i moves body b
+    o, p_c = np.empty((n, 3)), np.empty((n, 3))
+    for b, body in enumerate(robot.body_names):
+        X, J = robot.frame_placement(q, body), robot.jacobian(q, frame=body)
+        carries[:, b] = np.linalg.norm(J, axis=0) > 0.5
+        revolute = robot.joint_types[b] == "revolute"
+        o[b] = X[:3, 3] + (np.cross(J[3:, b], J[:3, b]) if revolute else 0.0)
+        p_c[b] = X[:3, :3] @ c[b] + X[:3, 3]
+    stroke = np.where(np.array(robot.joint_types) == "prismatic", 0.5 * (hi - lo), 0.0)
+    rho = np.zeros((n, n))
+    for b in range(n):
+        for i in np.flatnonzero(carries[:, b]):
+            path = [j for j in range(i, b + 1) if carries[j, b] and carries[i, j]]
+            steps = sum(np.linalg.norm(o[k] - o[j]) + stroke[k] for j, k in zip(path, path[1:]))
+            rho[i, b] = steps + np.linalg.norm(p_c[b] - o[b])
+    return carries, rho
+
+
+def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray) -> tuple:
+    """Bounds (c0, c1, c4, c6) with c0 <= k0, k1 <= c1, k4 <= c4, k6 <= c6 over the box, from
+    sums of per-body terms (m_b, CoM, largest principal moment iota_b; rho of carried_distances):
+
+    - ||M|| <= trace M_rigid + lambda_max(B_m), m_ii <= sum_b (m_b rho_ib^2 + iota_b) for a revolute
+      joint i and sum_b m_b for a prismatic one (sums over the bodies joint i carries): c1;
+    - |g_i| <= |g| sum_b m_b rho_ib (revolute), |g| sum_b m_b (prismatic); c6 = the norm of these;
+    - x^T M y (unit x, y) is a trigonometric polynomial of degree <= 2 in each revolute coordinate
+      and a polynomial of degree <= 2 in each prismatic one, bounded by c1r = trace bound, so
+      ||dM/dq_j|| <= D_j = 2 c1r (Bernstein) or 8 c1r / (q_max,j - q_min,j) (Markov), 0 when M
+      does not depend on q_j (coupling_structure); S = Mdot/2 + (X - X^T)/2 with the columns
+      X e_j = dM/dq_j qd gives ||S|| <= 1.5 sqrt(sum_j D_j^2) ||qd||: c4;
+    - M + B_m >= B_m: c0 = lambda_min(B_m) (0 without motors).
+
+    A coordinate map (rotor bodies, couplings of tree joints) breaks the per-joint argument:
+    then c1 = c4 = c6 = inf.
+    """
+    B = robot.reflected_inertia
+    c0 = max(float(np.linalg.eigvalsh(B)[0]), 0.0)
+    if robot._model.has_coordinate_map:
+        return c0, np.inf, np.inf, np.inf
+    m, _, iota = _body_inertias(robot)
+    carries, rho = carried_distances(robot, lo, hi)
+    revolute = np.array(robot.joint_types) == "revolute"
+    m_ii = np.where(revolute, (carries * (m * rho**2 + iota)).sum(axis=1), (carries * m).sum(axis=1))
+    g_i = np.linalg.norm(robot.gravity) * np.where(revolute, (m * rho).sum(axis=1), (carries * m).sum(axis=1))
+    c1r = float(m_ii.sum())
+    depends = np.array([any(k in entry for row in coupling_structure(robot).depends_on for entry in row)
+                        for k in range(robot.dof)])
+    with np.errstate(divide="ignore"):
+        D = np.where(depends, np.where(revolute, 2.0 * c1r, 8.0 * c1r / (hi - lo)), 0.0)
+    return c0, c1r + float(np.linalg.eigvalsh(B)[-1]), 1.5 * float(np.linalg.norm(D)), float(np.linalg.norm(g_i))

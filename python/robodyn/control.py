@@ -1,0 +1,126 @@
+"""Built-in controllers for :func:`robodyn.simulate`, evaluated in C++ at every stage of the
+integrator (no Python call in the loop).
+
+Gains Kp, Kd are scalars, (N,) diagonals or (N, N) matrices. The rigid state is
+x = [q, qd] (+ the LuGre states z), the elastic state x = [q, theta, qd, thetad].
+
+    PD(Kp, Kd, q_ref)              tau = Kp (q_ref - q) - Kd qd
+    PDGravity(Kp, Kd, q_ref)       tau = Kp (q_ref - q) - Kd qd + g(q)
+    ComputedTorque(Kp, Kd, t, q, qd, qdd)
+                                   tau = M(q) (qdd_d + Kd (qd_d - qd) + Kp (q_d - q)) + c + g + tau_f,
+                                   the reference samples (T,), (T, N) x 3 interpolated linearly
+    ElasticPD(Kp, Kd, q_ref)       elastic joints: tau = g(q_ref) + Kp (theta_ref - theta) - Kd thetad,
+                                   theta_ref = q_ref + K^-1 g(q_ref), q_ref the link reference
+    OpenLoop(tau, t=None, zero_order_hold=False)
+                                   tau(t) from samples (T, N) at times t (default: evenly over
+                                   [0, t_final]), linear interpolation or zero-order hold
+
+A Python function f(t, x) -> tau passed as ``control`` works as well; it is called with the GIL
+at every stage and is much slower.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from .elastic import ElasticJointRobot
+from .robot import Robot
+
+__all__ = ["ComputedTorque", "ElasticPD", "OpenLoop", "PD", "PDGravity"]
+
+
+def _gain(name: str, value: Any, n: int) -> np.ndarray:
+    """A gain matrix (n, n) from a scalar, a diagonal (n,) or a matrix (n, n)."""
+    K = np.asarray(value, dtype=float)
+    if K.ndim == 0 or K.shape == (n,):
+        K = np.diag(np.broadcast_to(K, (n,)))
+    if K.shape != (n, n):
+        raise ValueError(f"{name} has shape {K.shape}, expected a scalar, ({n},) or ({n}, {n})")
+    if not np.all(np.isfinite(K)):
+        raise ValueError(f"{name} must be finite")
+    return K
+
+
+def _vector(name: str, value: Any, n: int) -> np.ndarray:
+    v = np.asarray(value, dtype=float)
+    if v.shape != (n,):
+        raise ValueError(f"{name} has shape {v.shape}, expected ({n},)")
+    return v
+
+
+def _rigid(system: Any, controller: str) -> Robot:
+    if not isinstance(system, Robot):
+        raise ValueError(f"{controller} controls a Robot; use ElasticPD for an ElasticJointRobot")
+    return system
+
+
+class PD:
+    """tau = Kp (q_ref - q) - Kd qd (a Robot)."""
+
+    def __init__(self, Kp: Any, Kd: Any, q_ref: Any) -> None:
+        self.Kp, self.Kd, self.q_ref = Kp, Kd, q_ref
+
+    def _build(self, system: Any, t_final: float) -> _core.Controller:
+        N = _rigid(system, type(self).__name__).dof
+        return _core.PD(_gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), _vector("q_ref", self.q_ref, N))
+
+
+class PDGravity(PD):
+    """tau = Kp (q_ref - q) - Kd qd + g(q) (a Robot): q_ref is globally asymptotically stable
+    without friction for positive definite Kp, Kd."""
+
+    def _build(self, system: Any, t_final: float) -> _core.Controller:
+        robot = _rigid(system, "PDGravity")
+        N = robot.dof
+        return _core.PDGravity(robot._model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N),
+                               _vector("q_ref", self.q_ref, N))
+
+
+class ComputedTorque:
+    """Feedback linearization tracking samples of (q_d, qd_d, qdd_d) at times t (a Robot):
+    tau = rnea(q, qd, qdd_d + Kd (qd_d - qd) + Kp (q_d - q)); the error obeys
+    e'' + Kd e' + Kp e = 0 when the model is exact. The reference is interpolated linearly
+    and held outside [t_0, t_last]."""
+
+    def __init__(self, Kp: Any, Kd: Any, t: Any, q: Any, qd: Any, qdd: Any) -> None:
+        self.Kp, self.Kd, self.t, self.q, self.qd, self.qdd = Kp, Kd, t, q, qd, qdd
+
+    def _build(self, system: Any, t_final: float) -> _core.Controller:
+        robot = _rigid(system, "ComputedTorque")
+        N = robot.dof
+        return _core.ComputedTorque(robot._model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), self.t, self.q,
+                                    self.qd, self.qdd)
+
+
+class ElasticPD:
+    """Elastic joints: PD on the motor positions with constant gravity compensation,
+    tau = g(q_ref) + Kp (theta_ref - theta) - Kd thetad with theta_ref = q_ref + K^-1 g(q_ref),
+    so that (q_ref, theta_ref) is the equilibrium (an ElasticJointRobot; q_ref: link positions)."""
+
+    def __init__(self, Kp: Any, Kd: Any, q_ref: Any) -> None:
+        self.Kp, self.Kd, self.q_ref = Kp, Kd, q_ref
+
+    def _build(self, system: Any, t_final: float) -> _core.Controller:
+        if not isinstance(system, ElasticJointRobot):
+            raise ValueError("ElasticPD controls an ElasticJointRobot")
+        N = system.dof
+        return _core.ElasticPD(system._core_model, system._elastic, _gain("Kp", self.Kp, N),
+                               _gain("Kd", self.Kd, N), _vector("q_ref", self.q_ref, N))
+
+
+class OpenLoop:
+    """Open-loop torques: samples tau (T, N) at times t (T,) (default: evenly spaced over
+    [0, t_final]), interpolated linearly or held (zero_order_hold), held after the last sample."""
+
+    def __init__(self, tau: Any, t: Optional[Any] = None, zero_order_hold: bool = False) -> None:
+        self.tau, self.t, self.zero_order_hold = tau, t, zero_order_hold
+
+    def _build(self, system: Any, t_final: float) -> _core.Controller:
+        tau = np.asarray(self.tau, dtype=float)
+        if tau.ndim != 2 or tau.shape[1] != system.dof:
+            raise ValueError(f"open-loop tau has shape {tau.shape}, expected (T, {system.dof})")
+        t = np.linspace(0.0, t_final, len(tau)) if self.t is None else self.t
+        return _core.OpenLoop(t, tau, self.zero_order_hold)

@@ -1,0 +1,208 @@
+"""Simulation of rigid and elastic robots: RK4 or Dormand-Prince 5(4) in C++, with a
+controller in the loop.
+
+    res = rd.simulate(robot, x0, t_final=5.0, dt=1e-3, control=rd.control.PDGravity(Kp, Kd, q_ref))
+    res.t, res.x, res.u, res.energy, res.stats; res.plot()
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass
+from typing import Any, Callable, Optional
+
+import numpy as np
+
+from . import _core, control as _control
+from .elastic import ElasticJointRobot
+from .robot import Robot
+
+__all__ = ["SimulationResult", "SimulationStats", "simulate"]
+
+_METHODS = ("rk4", "rk45")
+_DEFAULT_OUTPUTS = 1001  # rk45 without dt nor t_eval
+_PROGRESS_AFTER_S = 2.0  # a Python controller shows a progress bar (tqdm) after this time
+
+
+@dataclass(frozen=True)
+class SimulationStats:
+    """steps: integration steps taken (accepted), rejected: steps rejected by the error control
+    (rk45), success: False when rk45 ran out of its step budget or step size (the result then
+    ends at the last output reached)."""
+
+    steps: int
+    rejected: int
+    success: bool
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """t (T,), x (T, nx), u (T, N) the torques applied at t, energy (T,) the total mechanical
+    energy (kinetic + gravity, + springs for elastic joints; LuGre bristles not counted)."""
+
+    t: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    energy: np.ndarray
+    stats: SimulationStats
+
+    def plot(self, path: Any = None) -> Any:
+        """Positions, torques and energy against time (matplotlib, the 'plot' extra); saved to
+        `path` when given. Returns the figure."""
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError:
+            raise ImportError("SimulationResult.plot needs matplotlib: pip install 'robodyn[plot]'") from None
+        N = self.u.shape[1]
+        figure, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 8))
+        axes[0].plot(self.t, self.x[:, :N])
+        axes[0].set_ylabel("q")
+        axes[1].plot(self.t, self.u)
+        axes[1].set_ylabel("tau")
+        axes[2].plot(self.t, self.energy)
+        axes[2].set_ylabel("energy [J]")
+        axes[2].set_xlabel("t [s]")
+        for k, label in ((0, "q"), (1, "tau")):
+            axes[k].legend([f"{label}{i + 1}" for i in range(N)], loc="upper right", fontsize="small")
+        figure.tight_layout()
+        if path is not None:
+            figure.savefig(path)
+        return figure
+
+
+def _state_size(system: Any) -> tuple:
+    """(nx, has LuGre states) of a Robot or an ElasticJointRobot."""
+    if isinstance(system, ElasticJointRobot):
+        return 4 * system.dof, False
+    if isinstance(system, Robot):
+        lugre = "lugre" in system.friction.model
+        return (3 if lugre else 2) * system.dof, lugre
+    raise ValueError(f"system must be a Robot or an ElasticJointRobot, got {type(system).__name__}")
+
+
+def _initial_state(system: Any, x0: Any) -> np.ndarray:
+    nx, lugre = _state_size(system)
+    x = np.asarray(x0, dtype=float)
+    if lugre and x.shape == (2 * system.dof,):
+        x = np.concatenate([x, np.zeros(system.dof)])  # the bristles start relaxed
+    if x.shape != (nx,):
+        expected = f"({nx},) or ({2 * system.dof},) (z = 0)" if lugre else f"({nx},)"
+        raise ValueError(f"x0 has shape {x.shape}, expected {expected}")
+    return x
+
+
+def _positive(name: str, value: Any) -> float:
+    v = float(value)
+    if not (math.isfinite(v) and v > 0.0):
+        raise ValueError(f"{name} must be positive and finite, got {value}")
+    return v
+
+
+def _output_times(t_final: float, dt: Optional[float], t_eval: Any) -> np.ndarray:
+    if t_eval is not None:
+        t = np.asarray(t_eval, dtype=float)
+        if t.ndim != 1 or t.size == 0 or np.any(np.diff(t) <= 0) or t[0] < 0 or t[-1] > t_final:
+            raise ValueError("t_eval must be a non-empty increasing (T,) array within [0, t_final]")
+        return t
+    if dt is None:
+        return np.linspace(0.0, t_final, _DEFAULT_OUTPUTS)
+    return np.linspace(0.0, t_final, math.ceil(t_final / dt * (1 - 1e-12)) + 1)
+
+
+def _controller(system: Any, control: Any, t_final: float) -> Any:
+    """A _core.Controller for the built-ins, samples and None; a Python callable as it is."""
+    if control is None:
+        return _core.OpenLoop([0.0], np.zeros((1, system.dof)))
+    if hasattr(control, "_build"):
+        return control._build(system, t_final)
+    if isinstance(control, (np.ndarray, list, tuple)):
+        return _control.OpenLoop(control)._build(system, t_final)
+    if callable(control):
+        return control
+    raise ValueError(f"unknown controller {control!r}: use None, an rd.control controller, (T, N) torque samples "
+                     "or a callable f(t, x) -> tau")
+
+
+class _Progress:
+    """A tqdm bar over the output times, shown once a run has taken more than a couple of seconds."""
+
+    def __init__(self, tqdm: Callable) -> None:
+        self.tqdm, self.bar, self.start = tqdm, None, time.monotonic()
+
+    def __call__(self, k: int, total: int) -> None:
+        if self.bar is None and time.monotonic() - self.start > _PROGRESS_AFTER_S:
+            self.bar = self.tqdm(total=total, unit="sample", desc="simulate")
+        if self.bar is not None:
+            self.bar.update(k - self.bar.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _progress(control: Any) -> Optional[_Progress]:
+    """A progress bar for a Python controller when tqdm is installed."""
+    if isinstance(control, _core.Controller):
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return _Progress(tqdm)
+
+
+def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, control: Any = None,
+             method: str = "rk4", rtol: float = 1e-6, atol: float = 1e-9, t_eval: Any = None,
+             saturate: bool = False, max_step: Optional[float] = None, max_steps: int = 1_000_000) -> SimulationResult:
+    """Integrates the robot's state equations from x0 at t = 0 to t_final, in C++.
+
+    system: a Robot (x = [q, qd] (2N), + the LuGre states z (N) when it has LuGre friction;
+    x0 of size 2N then starts with z = 0) or an ElasticJointRobot (x = [q, theta, qd, thetad]).
+    control: None (zero torque); rd.control.PD, PDGravity, ComputedTorque, ElasticPD, OpenLoop
+    (evaluated in C++); a (T, N) array of torque samples evenly spaced over [0, t_final],
+    interpolated linearly; or a callable f(t, x) -> tau (N,), called from C++ with the GIL at
+    every stage (much slower; a tqdm progress bar appears after ~2 s when tqdm is installed).
+    The controller is evaluated at every stage: the closed loop is the continuous-time one.
+    method: "rk4" (fixed step: equal steps of at most dt between output times) or "rk45"
+    (Dormand-Prince 5(4), error control by rtol and atol, steps of at most max_step, failure
+    reported in stats after max_steps steps; output times are reached by stepping exactly to them).
+    t_eval: output times within [0, t_final]; default every dt from 0 to t_final (the last
+    interval shortened), or 1001 evenly spaced times for rk45 without dt.
+    saturate: clip the torques to the effort limits (robot.limits.effort; infinite ones do not clip).
+    """
+    if method not in _METHODS:
+        raise ValueError(f"method {method!r} is not one of {list(_METHODS)}")
+    t_final = _positive("t_final", t_final)
+    if dt is not None:
+        dt = _positive("dt", dt)
+    elif method == "rk4":
+        raise ValueError("method 'rk4' needs dt")
+    x = _initial_state(system, x0)
+    times = _output_times(t_final, dt, t_eval)
+    controller = _controller(system, control, t_final)
+    effort = None
+    if saturate:
+        robot = system.rigid if isinstance(system, ElasticJointRobot) else system
+        effort = robot.limits.effort
+    step_bound = math.inf if max_step is None else _positive("max_step", max_step)
+    settings = (method, dt or 0.0, float(rtol), float(atol), step_bound, int(max_steps))
+    progress = _progress(controller)
+    try:
+        if isinstance(system, ElasticJointRobot):
+            out = _core.simulate_elastic(system._core_model, system._elastic, x, times, controller, *settings,
+                                         effort=effort, progress=progress)
+        else:
+            out = _core.simulate_rigid(system._model, x, times, controller, *settings, effort=effort,
+                                       progress=progress)
+    finally:
+        if progress is not None:
+            progress.close()
+    X, U, E, steps, rejected, success = out
+    if not success:
+        reached = times[len(X) - 1] if len(X) else 0.0
+        warnings.warn(f"rk45 stopped before t = {times[len(X)]} (outputs up to t = {reached}): the step budget "
+                      f"max_steps = {max_steps} ran out or the step size fell below its bound", RuntimeWarning,
+                      stacklevel=2)
+    return SimulationResult(times[:len(X)], X, U, E, SimulationStats(int(steps), int(rejected), bool(success)))
