@@ -1,23 +1,18 @@
 #include "robodyn/elastic.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "robodyn/aba.hpp"
 #include "robodyn/energy.hpp"
+#include "format.hpp"
 #include "tree_copy.hpp"
 
 namespace robodyn {
 namespace {
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+using detail::fmt;
 
 // Throws std::invalid_argument unless the model, workspace and inputs fit N elastic joints.
 void check_sizes(const Model& model, const ElasticData& data, const ElasticJoints& elastic, const ConstVectorRef& x) {

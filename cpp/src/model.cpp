@@ -1,20 +1,16 @@
 #include "robodyn/model.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "format.hpp"
+
 namespace robodyn {
 namespace {
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+using detail::fmt;
 
 // a ∘ b: placement b (given in frame a) expressed in a's parent.
 Placement compose(const Placement& a, const Placement& b) { return {a.R * b.R, a.R * b.p + a.p}; }

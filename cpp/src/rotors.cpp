@@ -1,20 +1,15 @@
 #include "robodyn/rotors.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
+#include "format.hpp"
 #include "tree_copy.hpp"
 
 namespace robodyn {
 namespace {
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+using detail::fmt;
 
 // The rotor's inertial parameters, centred on its spin axis z: mass m, diag(I_t, I_t, I_m).
 // Throws ModelError unless I_m > 0, n_r is finite and non-zero and the body is physical.
