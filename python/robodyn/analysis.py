@@ -309,16 +309,17 @@ def _box(robot: Robot, q_min, q_max) -> tuple:
     return lo, hi
 
 
-def _search(f, lo: np.ndarray, hi: np.ndarray, samples: int, seed: int, starts: int = 2, first=None) -> tuple:
+def _search(f, lo: np.ndarray, hi: np.ndarray, samples: int, seed: int, starts: int = 2, first=None,
+            f_batch=None) -> tuple:
     """The maximum of f over the box and where: seeded uniform samples (the first one `first`,
-    default the centre), then a bounded local refinement (L-BFGS-B, difference gradients) from
-    the best `starts`."""
+    default the centre), evaluated at once by `f_batch` ((T, N) -> (T,)) when given, then a
+    bounded local refinement (L-BFGS-B, difference gradients) from the best `starts`."""
     from scipy.optimize import minimize
 
     rng = np.random.default_rng(seed)
     Q = lo + (hi - lo) * rng.random((samples, lo.size))
     Q[0] = 0.5 * (lo + hi) if first is None else first
-    values = np.array([f(q) for q in Q])
+    values = np.asarray(f_batch(Q)) if f_batch is not None else np.array([f(q) for q in Q])
     best_q, best = Q[np.argmax(values)], values.max()
     for k in np.argsort(-values)[:starts]:
         result = minimize(lambda q: -f(q), Q[k], method="L-BFGS-B", bounds=list(zip(lo, hi)),
@@ -380,12 +381,16 @@ def dynamic_bounds(robot: Robot, q_min=None, q_max=None, samples: int = 200, see
     """
     lo, hi = _box(robot, q_min, q_max)
 
-    def eig(q: np.ndarray, k: int) -> float:
-        return float(np.linalg.eigvalsh(robot.mass_matrix(q))[k])
+    def eig(q: np.ndarray, k: int) -> np.ndarray:
+        # eigenvalue k of M(q), for one q (N,) or a batch (T, N)
+        return np.linalg.eigvalsh(robot.mass_matrix(q))[..., k]
 
-    k0, q0 = _search(lambda q: -eig(q, 0), lo, hi, samples, seed)
-    k1, q1 = _search(lambda q: eig(q, -1), lo, hi, samples, seed)
-    k6, q6 = _search(lambda q: float(np.linalg.norm(robot.gravity_torque(q))), lo, hi, samples, seed)
+    def gravity_norm(q: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(robot.gravity_torque(q), axis=-1)
+
+    k0, q0 = _search(lambda q: -float(eig(q, 0)), lo, hi, samples, seed, f_batch=lambda Q: -eig(Q, 0))
+    k1, q1 = _search(lambda q: float(eig(q, -1)), lo, hi, samples, seed, f_batch=lambda Q: eig(Q, -1))
+    k6, q6 = _search(lambda q: float(gravity_norm(q)), lo, hi, samples, seed, f_batch=gravity_norm)
     k4, q4 = _coriolis_search(robot, lo, hi, max(samples // 4, 1), seed)
     c0, c1, c4, c6 = certified_bounds(robot, lo, hi)
     return DynamicBounds(Bound(-k0, c0, q0), Bound(k1, c1, q1), Bound(k4, c4, q4), Bound(k6, c6, q6), lo, hi)
