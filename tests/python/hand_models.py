@@ -15,9 +15,9 @@ def robot_2r():
     return rd.models.planar_2r(**P)
 
 
-def rigid_2r(q, qd):
-    """M(q), c(q, qd), g(q) of the 2R, MATH.md §1."""
-    m1, m2, l1, d1, d2, I1, I2, g0 = (P[k] for k in ("m1", "m2", "l1", "d1", "d2", "I1", "I2", "g0"))
+def planar_2r_closed_form(p, q, qd):
+    """M, c, g of MATH.md's canonical 2R (§1) from its a1..a5, for the parameters `p`."""
+    m1, m2, l1, d1, d2, I1, I2, g0 = (p[k] for k in ("m1", "m2", "l1", "d1", "d2", "I1", "I2", "g0"))
     a1 = I1 + m1 * d1**2 + I2 + m2 * d2**2 + m2 * l1**2
     a2, a3 = m2 * l1 * d2, I2 + m2 * d2**2
     a4, a5 = g0 * (m1 * d1 + m2 * l1), g0 * m2 * d2
@@ -26,6 +26,11 @@ def rigid_2r(q, qd):
     c = np.array([-a2 * s2 * (qd[1] ** 2 + 2 * qd[0] * qd[1]), a2 * s2 * qd[0] ** 2])
     g = np.array([a4 * c1 + a5 * c12, a5 * c12])
     return M, c, g
+
+
+def rigid_2r(q, qd):
+    """M(q), c(q, qd), g(q) of the 2R with the parameters P, MATH.md §1."""
+    return planar_2r_closed_form(P, q, qd)
 
 
 def rotor_terms_2r(q, I_m, n, m_r):

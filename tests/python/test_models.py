@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import robodyn as rd
+from hand_models import planar_2r_closed_form
 
 LECTURE_MODELS = ("cartesian", "cartesian_skew", "pr", "planar_2r", "articulated_3r")
 
@@ -17,19 +18,6 @@ def random_states(rng, n, count=5, scale=2.0):
 
 
 # ---- planar 2R: the closed form of MATH.md ----
-def planar_2r_closed_form(p, q, qd):
-    """M, c, g of MATH.md's canonical 2R from its a1..a5."""
-    m1, m2, l1, d1, d2, I1, I2, g0 = (p[k] for k in ("m1", "m2", "l1", "d1", "d2", "I1", "I2", "g0"))
-    a1 = I1 + m1 * d1**2 + I2 + m2 * d2**2 + m2 * l1**2
-    a2, a3 = m2 * l1 * d2, I2 + m2 * d2**2
-    a4, a5 = g0 * (m1 * d1 + m2 * l1), g0 * m2 * d2
-    c1, c2, s2, c12 = math.cos(q[0]), math.cos(q[1]), math.sin(q[1]), math.cos(q[0] + q[1])
-    M = np.array([[a1 + 2 * a2 * c2, a3 + a2 * c2], [a3 + a2 * c2, a3]])
-    c = np.array([-a2 * s2 * (qd[1] ** 2 + 2 * qd[0] * qd[1]), a2 * s2 * qd[0] ** 2])
-    g = np.array([a4 * c1 + a5 * c12, a5 * c12])
-    return M, c, g
-
-
 def random_2r_parameters(rng):
     l1, l2 = rng.uniform(0.2, 1.5, 2)
     return dict(m1=rng.uniform(0.5, 5), m2=rng.uniform(0.5, 5), l1=l1, l2=l2, d1=rng.uniform(0, l1),
