@@ -20,8 +20,9 @@ import numpy as np
 
 from .robot import Robot
 
-__all__ = ["Bound", "CouplingStructure", "Counterweight", "DynamicBounds", "GravityStructure", "certified_bounds",
-           "coupling_structure", "counterweight", "dynamic_bounds", "gravity_structure"]
+__all__ = ["Bound", "CouplingStructure", "Counterweight", "DynamicBounds", "GravityStructure", "ParallelogramDecoupling",
+           "certified_bounds", "coupling_structure", "counterweight", "dynamic_bounds", "gravity_structure",
+           "parallelogram_decoupled"]
 
 #: Relative tolerance of the structure tests: round-off in M, Mdot and g is ~1e-15 of their
 #: scale and ~1e-12 in the central differences of g (step 1e-4; their truncation error is zero
@@ -470,3 +471,55 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray) -> tuple:
     with np.errstate(divide="ignore"):
         D = np.where(depends, np.where(revolute, 2.0 * c1r, 8.0 * c1r / (hi - lo)), 0.0)
     return c0, c1r + float(np.linalg.eigvalsh(B)[-1]), 1.5 * float(np.linalg.norm(D)), float(np.linalg.norm(g_i))
+
+
+# ---- the parallelogram arm (lecture, closed kinematic chains) ----
+@dataclass(frozen=True)
+class ParallelogramDecoupling:
+    """The dynamic model of a parallelogram arm in the lecture's form, read off its dynamics:
+
+        M = [[m11, coupling cos(q2 - q1)], [., m22]],  g = (gravity[0] cos q1, gravity[1] cos q2)
+
+    with coupling = m3 l2 lc3 - m4 l1 lc4 and gravity = (g0 (m1 lc1 + m3 lc3 + m4 l1),
+    g0 (m2 lc2 + m3 l2 - m4 lc4)). decoupled: the structural condition m3 l2 lc3 = m4 l1 lc4
+    holds, so M is diagonal and constant and c = 0 (m_ii qdd_i + g_i(q_i) = u_i); balanced: g = 0
+    as well. bool() is `decoupled`."""
+
+    m11: float
+    m22: float
+    coupling: float
+    gravity: np.ndarray
+    decoupled: bool
+    balanced: bool
+
+    def __bool__(self) -> bool:
+        return self.decoupled
+
+
+def parallelogram_decoupled(robot: Robot, samples: int = 8, seed: int = 0) -> ParallelogramDecoupling:
+    """Whether the parallelogram arm `robot` (2 coordinates, the absolute angles q1, q2 of the
+    lecture, gravity along -y; rd.models.parallelogram) is mechanically decoupled, from its dynamics.
+
+    m11, m22, the coupling and the gravity amplitudes are M(0) and g(0); the lecture's form of M
+    and g is then checked at `samples` random configurations (ValueError when the robot does not
+    have it). The coupling counts as zero below RELATIVE_TOLERANCE sqrt(m11 m22), the gravity
+    amplitudes below RELATIVE_TOLERANCE gravity_scale (as in coupling_structure and
+    gravity_structure).
+    """
+    if robot.dof != 2:
+        raise ValueError(f"parallelogram_decoupled: needs a 2-coordinate arm, got {robot.dof} coordinates")
+    M0, g0 = robot.mass_matrix(np.zeros(2)), robot.gravity_torque(np.zeros(2))
+    m11, m22, coupling = M0[0, 0], M0[1, 1], M0[0, 1]
+    Q = generic_configurations(robot, samples, seed)
+    c21 = np.cos(Q[:, 1] - Q[:, 0])
+    M = np.stack([np.stack([np.full_like(c21, m11), coupling * c21], -1),
+                  np.stack([coupling * c21, np.full_like(c21, m22)], -1)], -2)
+    g = g0 * np.cos(Q)
+    tol_M = RELATIVE_TOLERANCE * max(m11, m22)
+    tol_g = RELATIVE_TOLERANCE * gravity_scale(robot, Q)
+    if np.abs(robot.mass_matrix(Q) - M).max() > tol_M or np.abs(robot.gravity_torque(Q) - g).max() > tol_g:
+        raise ValueError("parallelogram_decoupled: M(q) and g(q) do not have the parallelogram form "
+                         "[[m11, k cos(q2 - q1)], [., m22]], (g1 cos q1, g2 cos q2)")
+    return ParallelogramDecoupling(float(m11), float(m22), float(coupling), g0,
+                                   bool(abs(coupling) <= RELATIVE_TOLERANCE * np.sqrt(m11 * m22)),
+                                   bool(np.abs(g0).max() <= tol_g))

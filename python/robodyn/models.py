@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from . import _core
 from .robot import Robot
 
 __all__ = [
@@ -21,6 +22,7 @@ __all__ = [
     "names",
     "planar",
     "planar_2r",
+    "parallelogram",
     "pr",
     "puma560",
 ]
@@ -206,6 +208,61 @@ def articulated_3r(m1=3.0, m2=2.0, m3=1.0, h1=0.5, l2=0.5, l3=0.5, d2=None, d3=N
     return robot
 
 
+# ---- the lecture's parallelogram arm (closed chain, linear loop) ----
+def parallelogram(l1=0.5, l2=0.3, l5=0.5, m=(2.0, 1.0, 1.0, 1.5), lc=None, I=None, g0=9.81):
+    """The parallelogram arm of the lecture (MIT Direct Drive Mark IV style; De Luca, Robotics 2,
+    "Dynamic model of robots", slides on closed kinematic chains), in the vertical x-y plane with
+    gravity along -y: a closed chain of four links whose loop closes identically.
+
+    q1 and q2 are absolute angles from +x. Link 1 (length l1) and link 2 (length l2) turn about
+    the base joint; link 3 (length l3 = l1) hangs off the tip of link 2 and stays parallel to link
+    1 (it turns with q1); link 4 hangs off the tip of link 1 and stays parallel to link 2 (it
+    turns with q2): its short end (length l4 = l2) meets the tip of link 3, its long end (length
+    l5) points along q2 - pi to the end effector, p_EE = l1 (c1, s1) - l5 (c2, s2).
+    ``lc[i]`` is the CoM distance of link i+1 from its first joint along the link (link 4: from
+    its joint on link 1 towards the end effector; any sign); ``I[i]`` its inertia about the CoM
+    normal to the plane. The lecture's closed forms hold:
+
+        M = [[I1 + m1 lc1^2 + I3 + m3 lc3^2 + m4 l1^2, (m3 l2 lc3 - m4 l1 lc4) cos(q2 - q1)],
+             [., I2 + m2 lc2^2 + I4 + m4 lc4^2 + m3 l2^2]]
+        g = (g0 (m1 lc1 + m3 lc3 + m4 l1) cos q1, g0 (m2 lc2 + m3 l2 - m4 lc4) cos q2)
+
+    As a tree: link1 and link2 on the base (joints joint1, joint2), link3 on link2's tip (joint3),
+    link4 on link1's tip (joint4, its frame turned by pi so that its x axis points to the end
+    effector), with the coordinate map q_tree = T q, T = [[1, 0], [0, 1], [1, -1], [-1, 1]]: the
+    joint that closes the loop (link 3's tip on link 4) is never cut open, the map keeps it closed.
+    Frames: ``tool`` (end effector), ``link3_tip`` and ``link4_tip`` (the two coinciding ends of
+    the closing joint). Defaults: uniform thin rods (link 4 one rod of length l2 + l5), masses
+    chosen so that the structural condition m3 l2 lc3 = m4 l1 lc4 holds: M is diagonal and
+    constant (rd.analysis.parallelogram_decoupled).
+    """
+    l1, l2, l5 = (_scalar(k, v, "positive") for k, v in (("l1", l1), ("l2", l2), ("l5", l5)))
+    m = _per_link("m", m, 4, "positive")
+    rods = np.array([l1, l2, l1, l2 + l5])  # link lengths, link 4 from its short end to the tool
+    lc = np.array([l1 / 2, l2 / 2, l1 / 2, (l5 - l2) / 2]) if lc is None else _per_link("lc", lc, 4, "real")
+    I = m * rods**2 / 12.0 if I is None else _per_link("I", I, 4)
+    g0 = _scalar("g0", g0)
+
+    robot = Robot(gravity=(0.0, -g0, 0.0))
+    turned = np.diag([-1.0, -1.0, 1.0, 1.0])  # a half turn about z
+    turned[0, 3] = l1
+    links = [("link1", "base", None), ("link2", "base", None), ("link3", "link2", _translation(l2)),
+             ("link4", "link1", turned)]
+    for i, (name, parent, origin) in enumerate(links):
+        robot.add_body(name, parent=parent, joint="revolute", axis=(0, 0, 1), origin=origin, mass=m[i],
+                       com=(lc[i], 0, 0), inertia=_thin_rod(I[i]), joint_name=f"joint{i + 1}")
+    robot.add_frame("link3_tip", "link3", origin=_translation(l1))
+    robot.add_frame("link4_tip", "link4", origin=_translation(-l2))
+    robot.add_frame("tool", "link4", origin=_translation(l5))
+    robot.end_effector = "tool"
+    free = _core.JointLimits(-math.inf, math.inf, math.inf, math.inf)
+    T = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, -1.0], [-1.0, 1.0]])
+    robot._model.set_coordinate_map(T, np.zeros(4), ["q1", "q2"], [free, free])
+    robot._data = None
+    robot.name = "parallelogram"
+    return robot
+
+
 # ---- PUMA 560 ----
 _DEG = math.pi / 180.0
 
@@ -294,6 +351,7 @@ _BUILDERS = {
     "cartesian": cartesian,
     "cartesian_skew": cartesian_skew,
     "planar": planar,
+    "parallelogram": parallelogram,
     "planar_2r": planar_2r,
     "pr": pr,
     "puma560": puma560,

@@ -392,7 +392,7 @@ def test_puma560_equals_the_toolbox_table_by_newton_euler(puma, assert_close):
 # ---- by name ----
 def test_names_and_get():
     assert rd.models.names() == sorted(
-        ["articulated_3r", "cartesian", "cartesian_skew", "planar", "planar_2r", "pr", "puma560"])
+        ["articulated_3r", "cartesian", "cartesian_skew", "parallelogram", "planar", "planar_2r", "pr", "puma560"])
     for name in rd.models.names():
         if name != "planar":
             robot = rd.models.get(name)
