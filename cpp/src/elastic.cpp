@@ -26,6 +26,25 @@ void check_sizes(const Model& model, const ElasticData& data, const ElasticJoint
     throw std::invalid_argument("x has size " + std::to_string(x.size()) + ", expected 4N = " + std::to_string(4 * N));
 }
 
+// xdot under the transmission torques, tau on the motors and, when given, f on (q, theta)
+const VectorXd& elastic_dynamics_(const Model& model, ElasticData& data, const ElasticJoints& elastic,
+                                  const ConstVectorRef& x, const ConstVectorRef& tau, const ConstVectorRef* f) {
+  check_sizes(model, data, elastic, x);
+  const Eigen::Index N = elastic.K.size(), n = 2 * N;
+  if (tau.size() != N)
+    throw std::invalid_argument("tau has size " + std::to_string(tau.size()) + ", expected N = " + std::to_string(N));
+  // the transmission torque on the links (spring and damper), its reaction on the motors
+  data.u.head(N) = -(elastic.K.cwiseProduct(x.head(N) - x.segment(N, N)) +
+                     elastic.D.cwiseProduct(x.segment(n, N) - x.tail(N)));
+  data.u.tail(N) = tau - data.u.head(N);
+  if (f) data.u += *f;
+  const VectorXd& a = model.is_tree() ? aba(model, data.data, x.head(n), x.tail(n), data.u)
+                                      : forward_dynamics(model, data.data, x.head(n), x.tail(n), data.u);
+  data.xdot.head(n) = x.tail(n);
+  data.xdot.tail(n) = a;
+  return data.xdot;
+}
+
 }  // namespace
 
 ElasticJoints::ElasticJoints(const VectorXd& stiffness, const VectorXd& damping)
@@ -69,19 +88,15 @@ ElasticData::ElasticData(const Model& model)
 
 const VectorXd& elastic_dynamics(const Model& model, ElasticData& data, const ElasticJoints& elastic,
                                  const ConstVectorRef& x, const ConstVectorRef& tau) {
-  check_sizes(model, data, elastic, x);
-  const Eigen::Index N = elastic.K.size(), n = 2 * N;
-  if (tau.size() != N)
-    throw std::invalid_argument("tau has size " + std::to_string(tau.size()) + ", expected N = " + std::to_string(N));
-  // the transmission torque on the links (spring and damper), its reaction on the motors
-  data.u.head(N) = -(elastic.K.cwiseProduct(x.head(N) - x.segment(N, N)) +
-                     elastic.D.cwiseProduct(x.segment(n, N) - x.tail(N)));
-  data.u.tail(N) = tau - data.u.head(N);
-  const VectorXd& a = model.is_tree() ? aba(model, data.data, x.head(n), x.tail(n), data.u)
-                                      : forward_dynamics(model, data.data, x.head(n), x.tail(n), data.u);
-  data.xdot.head(n) = x.tail(n);
-  data.xdot.tail(n) = a;
-  return data.xdot;
+  return elastic_dynamics_(model, data, elastic, x, tau, nullptr);
+}
+
+const VectorXd& elastic_dynamics(const Model& model, ElasticData& data, const ElasticJoints& elastic,
+                                 const ConstVectorRef& x, const ConstVectorRef& tau, const ConstVectorRef& f) {
+  if (f.size() != model.dof())
+    throw std::invalid_argument("f has size " + std::to_string(f.size()) + ", expected 2N = " +
+                                std::to_string(model.dof()));
+  return elastic_dynamics_(model, data, elastic, x, tau, &f);
 }
 
 double elastic_energy(const Model& model, ElasticData& data, const ElasticJoints& elastic, const ConstVectorRef& x) {

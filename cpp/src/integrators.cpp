@@ -40,16 +40,27 @@ double RigidSystem::energy(Data& data, const ConstVectorRef& x) const {
   return kinetic_energy(*model_, data, x.head(N), x.segment(N, N)) + potential_energy(*model_, data, x.head(N));
 }
 
-ElasticSystem::ElasticSystem(const Model& model, const ElasticJoints& elastic) : model_(&model), elastic_(elastic) {
+ElasticSystem::ElasticSystem(const Model& model, const ElasticJoints& elastic)
+    : model_(&model), elastic_(elastic), lugre_(has_lugre(model)), f_(VectorXd::Zero(model.dof())) {
   detail::check_size("the elastic model's coordinates", model.dof(), 2 * elastic.K.size());
 }
 
 void ElasticSystem::derivative(ElasticData& data, const ConstVectorRef& x, const ConstVectorRef& tau, VectorRef xdot) {
-  xdot = elastic_dynamics(*model_, data, elastic_, x, tau);
+  const int n = model_->dof();  // 2N
+  if (!lugre_) {
+    xdot = elastic_dynamics(*model_, data, elastic_, x, tau);
+    return;
+  }
+  // as in RigidSystem: the steady-state friction out, the dynamic one in
+  const auto v = x.segment(n, n), z = x.tail(n);
+  f_ = friction_torque(*model_, data.data, v);
+  f_ -= lugre_friction(*model_, data.data, v, z);
+  xdot.tail(n) = lugre_state_derivative(*model_, data.data, v, z);
+  xdot.head(2 * n) = elastic_dynamics(*model_, data, elastic_, x.head(2 * n), tau, f_);
 }
 
 double ElasticSystem::energy(ElasticData& data, const ConstVectorRef& x) const {
-  return elastic_energy(*model_, data, elastic_, x);
+  return elastic_energy(*model_, data, elastic_, x.head(2 * model_->dof()));
 }
 
 MomentumSystem::MomentumSystem(const Model& model) : model_(&model), zero_(VectorXd::Zero(model.dof())) {}
@@ -59,7 +70,7 @@ void MomentumSystem::derivative(Data& data, const ConstVectorRef& x, const Const
   xdot = momentum_dynamics(*model_, data, x.head(N), x.segment(N, N), tau);
 }
 
-double MomentumSystem::energy(Data& data, const ConstVectorRef& x) {
+double MomentumSystem::energy(Data& data, const ConstVectorRef& x) const {
   const int N = model_->dof();
   const VectorXd& qd_pd = momentum_dynamics(*model_, data, x.head(N), x.segment(N, N), zero_);
   return 0.5 * x.segment(N, N).dot(qd_pd.head(N)) + potential_energy(*model_, data, x.head(N));

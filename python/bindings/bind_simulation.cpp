@@ -45,17 +45,30 @@ class PythonController : public Controller {
   VectorXd tau_;
 };
 
+// The PD part of a PD + gravity law
+class Feedback : public Controller {
+ public:
+  explicit Feedback(PDGravity& law) : law_(&law) {}
+  const VectorXd& torque(double t, const ConstVectorRef& x) override { return law_->feedback(t, x); }
+
+ private:
+  PDGravity* law_;
+};
+
 struct Settings {
   std::string method;  // "rk4" | "rk45"
   double dt;           // rk4: the largest step
   AdaptiveOptions adaptive;
 };
 
-// Integrates from t = 0 to every output time, recording x, u, E there; returns
-// (x, u, energy, steps, rejected, success) with the rows reached
+// Integrates `system` under `controller` from t = 0 to every output time, recording x, the
+// torque of `applied` and the energy of `observed` there (the same system and controller but
+// for the gravity-cancelling shortcut of simulate_rigid); returns (x, u, energy, steps,
+// rejected, success) with the rows reached
 template <typename System>
-py::tuple run(System system, typename System::Workspace& data, const Array& x0, const Array& t_eval,
-              Controller& controller, const Settings& settings, const std::optional<py::function>& progress) {
+py::tuple run(System system, const System& observed, typename System::Workspace& data, const Array& x0,
+              const Array& t_eval, Controller& controller, Controller& applied, const Settings& settings,
+              const std::optional<py::function>& progress) {
   const Index nx = system.state_size(), N = system.input_size();
   const Vector x_start = vector_arg(x0, "x0", nx);
   const VectorXd t_out = times_arg(t_eval, "t_eval");
@@ -92,8 +105,8 @@ py::tuple run(System system, typename System::Workspace& data, const Array& x0, 
         }
         if (!x.allFinite()) throw std::domain_error("the state is not finite");
         X.row(reached) = x.transpose();
-        U.row(reached) = controller.torque(t, x).transpose();
-        E[reached] = system.energy(data, x);
+        U.row(reached) = applied.torque(t, x).transpose();
+        E[reached] = observed.energy(data, x);
         if (progress) {
           py::gil_scoped_acquire acquire;
           (*progress)(reached + 1, T);
@@ -121,13 +134,57 @@ std::unique_ptr<Controller> python_controller(const py::object& control, Index N
 
 template <typename System>
 py::tuple simulate(const System& system, typename System::Workspace& data, const Array& x0, const Array& t_eval,
+                   Controller& law, const Settings& settings, const std::optional<Array>& effort,
+                   const std::optional<py::function>& progress) {
+  if (!effort) return run(system, system, data, x0, t_eval, law, law, settings, progress);
+  Saturation saturated(law, vector_arg(*effort, "effort", system.input_size()));
+  return run(system, system, data, x0, t_eval, saturated, saturated, settings, progress);
+}
+
+template <typename System>
+py::tuple simulate(const System& system, typename System::Workspace& data, const Array& x0, const Array& t_eval,
                    const py::object& control, const Settings& settings, const std::optional<Array>& effort,
                    const std::optional<py::function>& progress) {
   std::unique_ptr<Controller> from_python = python_controller(control, system.input_size());
-  Controller& inner = from_python ? *from_python : control.cast<Controller&>();
-  if (!effort) return run(system, data, x0, t_eval, inner, settings, progress);
-  Saturation saturated(inner, vector_arg(*effort, "effort", system.input_size()));
-  return run(system, data, x0, t_eval, saturated, settings, progress);
+  Controller& law = from_python ? *from_python : control.cast<Controller&>();
+  return simulate(system, data, x0, t_eval, law, settings, effort, progress);
+}
+
+// A controller of the state [q, qd] driven from the momentum state [q, p]: qd = (M + B_m)^-1 p
+class OnVelocities : public Controller {
+ public:
+  OnVelocities(const Model& model, Controller& law)
+      : model_(&model), law_(&law), data_(model), x_(2 * model.dof()), zero_(VectorXd::Zero(model.dof())) {}
+  const VectorXd& torque(double t, const ConstVectorRef& x) override {
+    const Index N = model_->dof();
+    x_.head(N) = x.head(N);
+    x_.tail(N) = momentum_dynamics(*model_, data_, x.head(N), x.tail(N), zero_).head(N);
+    return law_->torque(t, x_);
+  }
+
+ private:
+  const Model* model_;
+  Controller* law_;
+  Data data_;
+  VectorXd x_, zero_;
+};
+
+// PD + gravity compensation of this very model, unsaturated: g(q) cancels exactly in the closed
+// loop, M qdd + c + tau_f = Kp (q_ref - q) - Kd qd, so the gravity-free model is integrated
+// under the PD part (one gravity pass less per stage); u and the energy are the real ones.
+py::tuple simulate_rigid(const Model& model, const Array& x0, const Array& t_eval, const py::object& control,
+                         const Settings& settings, const std::optional<Array>& effort,
+                         const std::optional<py::function>& progress) {
+  Data data(model);
+  const RigidSystem system(model);
+  if (effort || !py::isinstance<PDGravity>(control)) return simulate(system, data, x0, t_eval, control, settings,
+                                                                     effort, progress);
+  PDGravity& law = control.cast<PDGravity&>();
+  if (&law.model() != &model) return simulate(system, data, x0, t_eval, control, settings, effort, progress);
+  Model weightless = model;
+  weightless.set_gravity(Vector3d::Zero());
+  Feedback feedback(law);
+  return run(RigidSystem(weightless), system, data, x0, t_eval, feedback, law, settings, progress);
 }
 
 Settings settings_arg(const std::string& method, double dt, double rtol, double atol, double max_step, long max_steps) {
@@ -201,13 +258,26 @@ void bind_simulation(py::module_& m) {
       [](const Model& model, const Array& x0, const Array& t_eval, const py::object& control, const std::string& method,
          double dt, double rtol, double atol, double max_step, long max_steps, const std::optional<Array>& effort,
          const std::optional<py::function>& progress) {
-        Data data(model);
-        return simulate(RigidSystem(model), data, x0, t_eval, control,
-                        settings_arg(method, dt, rtol, atol, max_step, max_steps), effort, progress);
+        return simulate_rigid(model, x0, t_eval, control, settings_arg(method, dt, rtol, atol, max_step, max_steps),
+                              effort, progress);
       },
       "model"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
       "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),
       (std::string(doc) + " Rigid: x = [q, qd] (+ the LuGre states z).").c_str());
+  m.def(
+      "simulate_momentum",
+      [](const Model& model, const Array& x0, const Array& t_eval, const py::object& control, const std::string& method,
+         double dt, double rtol, double atol, double max_step, long max_steps, const std::optional<Array>& effort,
+         const std::optional<py::function>& progress) {
+        Data data(model);
+        std::unique_ptr<Controller> from_python = python_controller(control, model.dof());
+        OnVelocities law(model, from_python ? *from_python : control.cast<Controller&>());
+        return simulate(MomentumSystem(model), data, x0, t_eval, static_cast<Controller&>(law),
+                        settings_arg(method, dt, rtol, atol, max_step, max_steps), effort, progress);
+      },
+      "model"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
+      "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),
+      (std::string(doc) + " Momentum form: x = [q, p], p = (M + B_m) qd; the controller sees [q, qd].").c_str());
   m.def(
       "simulate_elastic",
       [](const Model& model, const ElasticJoints& elastic, const Array& x0, const Array& t_eval,

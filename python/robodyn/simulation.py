@@ -22,6 +22,7 @@ from .robot import Robot
 __all__ = ["SimulationResult", "SimulationStats", "simulate"]
 
 _METHODS = ("rk4", "rk45")
+_FORMS = ("velocity", "momentum")
 _DEFAULT_OUTPUTS = 1001  # rk45 without dt nor t_eval
 _PROGRESS_AFTER_S = 2.0  # a Python controller shows a progress bar (tqdm) after this time
 
@@ -73,22 +74,24 @@ class SimulationResult:
 
 
 def _state_size(system: Any) -> tuple:
-    """(nx, has LuGre states) of a Robot or an ElasticJointRobot."""
+    """(size of x without the LuGre states, number of LuGre states) of a Robot or an
+    ElasticJointRobot."""
     if isinstance(system, ElasticJointRobot):
-        return 4 * system.dof, False
+        return 4 * system.dof, (2 * system.dof if "lugre" in system.model.friction.model else 0)
     if isinstance(system, Robot):
-        lugre = "lugre" in system.friction.model
-        return (3 if lugre else 2) * system.dof, lugre
+        return 2 * system.dof, (system.dof if "lugre" in system.friction.model else 0)
     raise ValueError(f"system must be a Robot or an ElasticJointRobot, got {type(system).__name__}")
 
 
-def _initial_state(system: Any, x0: Any) -> np.ndarray:
-    nx, lugre = _state_size(system)
+def _initial_state(system: Any, x0: Any, form: str) -> np.ndarray:
+    nx, nz = _state_size(system)
+    if form == "momentum" and (nz or isinstance(system, ElasticJointRobot)):
+        raise ValueError("form 'momentum' applies to rigid robots without LuGre friction (it has no bristle states)")
     x = np.asarray(x0, dtype=float)
-    if lugre and x.shape == (2 * system.dof,):
-        x = np.concatenate([x, np.zeros(system.dof)])  # the bristles start relaxed
-    if x.shape != (nx,):
-        expected = f"({nx},) or ({2 * system.dof},) (z = 0)" if lugre else f"({nx},)"
+    if nz and x.shape == (nx,):
+        x = np.concatenate([x, np.zeros(nz)])  # the bristles start relaxed
+    if x.shape != (nx + nz,):
+        expected = f"({nx + nz},) or ({nx},) (z = 0)" if nz else f"({nx},)"
         raise ValueError(f"x0 has shape {x.shape}, expected {expected}")
     return x
 
@@ -155,11 +158,15 @@ def _progress(control: Any) -> Optional[_Progress]:
 
 def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, control: Any = None,
              method: str = "rk4", rtol: float = 1e-6, atol: float = 1e-9, t_eval: Any = None,
-             saturate: bool = False, max_step: Optional[float] = None, max_steps: int = 1_000_000) -> SimulationResult:
+             saturate: bool = False, max_step: Optional[float] = None, max_steps: int = 1_000_000,
+             form: str = "velocity") -> SimulationResult:
     """Integrates the robot's state equations from x0 at t = 0 to t_final, in C++.
 
     system: a Robot (x = [q, qd] (2N), + the LuGre states z (N) when it has LuGre friction;
-    x0 of size 2N then starts with z = 0) or an ElasticJointRobot (x = [q, theta, qd, thetad]).
+    x0 of size 2N then starts with z = 0) or an ElasticJointRobot (x = [q, theta, qd, thetad]
+    (4N), + the LuGre states z (2N, on q then theta) when its model has LuGre friction).
+    form: "velocity" (the states above) or "momentum" (rigid robots without LuGre friction:
+    x = [q, p] with p = (M(q) + B_m) qd, in x0 and in the result; controllers still see [q, qd]).
     control: None (zero torque); rd.control.PD, PDGravity, ComputedTorque, ElasticPD, OpenLoop
     (evaluated in C++); a (T, N) array of torque samples evenly spaced over [0, t_final],
     interpolated linearly; or a callable f(t, x) -> tau (N,), called from C++ with the GIL at
@@ -171,15 +178,19 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
     t_eval: output times within [0, t_final]; default every dt from 0 to t_final (the last
     interval shortened), or 1001 evenly spaced times for rk45 without dt.
     saturate: clip the torques to the effort limits (robot.limits.effort; infinite ones do not clip).
+    PD + gravity compensation without saturation integrates the gravity-free model under the PD
+    part: g(q) cancels exactly in the closed loop, and u and the energy are those of the robot.
     """
     if method not in _METHODS:
         raise ValueError(f"method {method!r} is not one of {list(_METHODS)}")
+    if form not in _FORMS:
+        raise ValueError(f"form {form!r} is not one of {list(_FORMS)}")
     t_final = _positive("t_final", t_final)
     if dt is not None:
         dt = _positive("dt", dt)
     elif method == "rk4":
         raise ValueError("method 'rk4' needs dt")
-    x = _initial_state(system, x0)
+    x = _initial_state(system, x0, form)
     times = _output_times(t_final, dt, t_eval)
     controller = _controller(system, control, t_final)
     effort = None
@@ -194,8 +205,8 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
             out = _core.simulate_elastic(system._core_model, system._elastic, x, times, controller, *settings,
                                          effort=effort, progress=progress)
         else:
-            out = _core.simulate_rigid(system._model, x, times, controller, *settings, effort=effort,
-                                       progress=progress)
+            run = _core.simulate_momentum if form == "momentum" else _core.simulate_rigid
+            out = run(system._model, x, times, controller, *settings, effort=effort, progress=progress)
     finally:
         if progress is not None:
             progress.close()

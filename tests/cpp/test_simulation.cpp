@@ -89,6 +89,20 @@ void check_elastic(const Model& rigid, Rng& rng) {
   double t = 0.0;
   CHECK_NO_ALLOCATION(adaptive.advance(data, t, x, 1e-2, controller));
   CHECK(x.allFinite() && t == 1e-2);
+  // LuGre friction on link 0: the bristle states of (q, theta) join the state
+  Model with_lugre = model;
+  JointFriction lugre;
+  lugre.kind = JointFriction::Kind::LuGre;
+  lugre.coulomb_pos = lugre.coulomb_neg = 0.5;
+  lugre.sigma0 = 1e3;
+  lugre.sigma1 = 10.0;
+  with_lugre.set_friction(0, lugre);
+  ElasticRk4 bristles(ElasticSystem(with_lugre, elastic));
+  CHECK(bristles.system().state_size() == 6 * N && bristles.system().has_lugre_states());
+  ElasticData lugre_data(with_lugre);
+  VectorXd xz = random_vector(rng, 6 * N, 0.1);
+  CHECK_NO_ALLOCATION(bristles.step(lugre_data, 0.0, xz, controller, 1e-4));
+  CHECK(xz.allFinite());
 }
 
 // halving dt divides the RK4 error by about 2^4 = 16

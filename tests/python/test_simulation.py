@@ -160,6 +160,71 @@ def test_lugre_sticks_below_breakaway_and_slips_above():
     assert abs(res.x[-1, 1] - (force - F_C) / 0.4) < 1e-3
 
 
+def elastic_slider(**friction):
+    """A 1 kg link on a horizontal prismatic joint driven through a spring by a motor (B = 0.5),
+    LuGre friction on the link."""
+    return rd.ElasticJointRobot(slider(**friction), stiffness=400.0, motor_inertia=0.5, damping=5.0)
+
+
+def test_elastic_lugre_states_stick_then_slip():
+    F_C, F_S, sigma0, sigma2, K = 1.0, 1.5, 1e4, 0.4, 400.0
+    ej = elastic_slider(coulomb=F_C, breakaway=F_S, stribeck_velocity=0.01, sigma0=sigma0,
+                        sigma1=2 * np.sqrt(sigma0), viscous=sigma2)
+    # x = [q, theta, qd, thetad, z_q, z_theta]: the motor side has no friction, its z stays 0
+    res = rd.simulate(ej, np.zeros(4), 3.0, method="rk45", rtol=1e-9, atol=1e-12, control=[[0.8 * F_C]])
+    q, theta, qd, thetad, z, z_motor = res.x.T
+    assert res.x.shape[1] == 6 and np.all(z_motor == 0.0)
+    # stick: the spring passes the torque to the link, whose bristles hold it (presliding)
+    assert abs(z[-1] - 0.8 * F_C / sigma0) < 1e-8 and abs(theta[-1] - q[-1] - 0.8 * F_C / K) < 1e-8
+    assert np.ptp(q[res.t > 2.0]) < 1e-7 and abs(qd[-1]) < 1e-7 and abs(q[-1]) < 1e-3
+    # slip: above the breakaway force link and motor slide at the speed where friction balances it
+    force = 1.6 * F_S
+    res = rd.simulate(ej, np.zeros(6), 40.0, method="rk45", rtol=1e-9, atol=1e-12, control=[[force]])
+    assert abs(res.x[-1, 2] - (force - F_C) / sigma2) < 1e-3 and abs(res.x[-1, 3] - res.x[-1, 2]) < 1e-6
+
+
+def test_momentum_form_gives_the_same_motion():
+    robot = rd.models.planar_2r()
+    q0, qd0 = X0_2R[:2], X0_2R[2:]
+    t = np.linspace(0.0, 2.0, 11)
+    control = rd.control.PDGravity(30.0, 5.0, [0.4, -0.3])
+    velocity = rd.simulate(robot, X0_2R, 2.0, method="rk45", rtol=1e-11, atol=1e-12, t_eval=t, control=control)
+    p0 = robot.mass_matrix(q0) @ qd0
+    momentum = rd.simulate(robot, np.concatenate([q0, p0]), 2.0, method="rk45", rtol=1e-11, atol=1e-12, t_eval=t,
+                           control=control, form="momentum")
+    q, p = momentum.x[:, :2], momentum.x[:, 2:]
+    qd = np.linalg.solve(robot.mass_matrix(q), p[..., None])[..., 0]
+    assert np.abs(q - velocity.x[:, :2]).max() < 1e-8 and np.abs(qd - velocity.x[:, 2:]).max() < 1e-8
+    assert np.allclose(momentum.u, velocity.u, rtol=0, atol=1e-7)
+    assert np.allclose(momentum.energy, velocity.energy, rtol=1e-9)
+    free = rd.simulate(robot, np.concatenate([q0, p0]), 5.0, method="rk45", rtol=1e-12, atol=1e-12, form="momentum")
+    assert np.ptp(free.energy) < 1e-9 * np.abs(free.energy).max()
+
+
+def test_momentum_form_has_no_bristle_states():
+    with pytest.raises(ValueError, match="momentum"):
+        rd.simulate(slider(coulomb=1.0, sigma0=1e4, sigma1=100.0), np.zeros(2), 1.0, dt=1e-3, form="momentum")
+    with pytest.raises(ValueError, match="form"):
+        rd.simulate(rd.models.planar_2r(), X0_2R, 1.0, dt=1e-3, form="hamilton")
+
+
+def test_gravity_compensation_shortcut_is_exact():
+    """Unsaturated PD + gravity integrates the gravity-free model under the PD part; the same law
+    as a Python function takes the general path: the same motion, u and energy."""
+    robot = rd.models.puma560()
+    q_ref = np.array([0.2, -0.4, 0.6, 0.1, 0.3, -0.2])
+    inertia = np.diag(robot.mass_matrix(q_ref))
+    Kp, Kd = np.diag(100.0 * inertia), np.diag(20.0 * inertia)
+    x0 = np.concatenate([q_ref + 0.3, np.zeros(6)])
+    fused = rd.simulate(robot, x0, 1.0, dt=1e-3, control=rd.control.PDGravity(Kp, Kd, q_ref))
+    general = rd.simulate(robot, x0, 1.0, dt=1e-3,
+                          control=lambda t, x: Kp @ (q_ref - x[:6]) - Kd @ x[6:] + robot.gravity_torque(x[:6]))
+    assert np.abs(fused.x - general.x).max() < 1e-11
+    assert np.abs(fused.u - general.u).max() < 1e-9 * np.abs(general.u).max()
+    assert np.abs(fused.energy - general.energy).max() < 1e-9 * np.abs(general.energy).max()
+    assert np.abs(fused.x[-1, :6] - q_ref).max() < 1e-2  # from 0.3 away
+
+
 def test_open_loop_inverse_dynamics_torques_reproduce_the_motion():
     robot = rd.models.planar_2r()
     t = np.linspace(0.0, 1.0, 4001)

@@ -61,6 +61,9 @@ class PDGravity : public PD {
  public:
   PDGravity(const Model& model, const MatrixXd& Kp, const MatrixXd& Kd, const VectorXd& q_ref);
   const VectorXd& torque(double t, const ConstVectorRef& x) override;
+  /// The PD part alone, Kp (q_ref - q) - Kd qd.
+  const VectorXd& feedback(double t, const ConstVectorRef& x) { return PD::torque(t, x); }
+  const Model& model() const { return *model_; }
 
  private:
   const Model* model_;

@@ -45,6 +45,11 @@ struct ElasticData {
 const VectorXd& elastic_dynamics(const Model& model, ElasticData& data, const ElasticJoints& elastic,
                                  const ConstVectorRef& x, const ConstVectorRef& tau);
 
+/// As above with a further generalized force f (2N) on (q, theta) added to u (the simulation
+/// adds the dynamic LuGre friction correction this way).
+const VectorXd& elastic_dynamics(const Model& model, ElasticData& data, const ElasticJoints& elastic,
+                                 const ConstVectorRef& x, const ConstVectorRef& tau, const ConstVectorRef& f);
+
 /// Total energy E = 1/2 v^T M v + U(q) + 1/2 (q - theta)^T K (q - theta), v = (qd, thetad),
 /// with dE/dt = thetad^T tau - (qd - thetad)^T D (qd - thetad) without friction. O(N).
 double elastic_energy(const Model& model, ElasticData& data, const ElasticJoints& elastic, const ConstVectorRef& x);

@@ -37,23 +37,28 @@ class RigidSystem {
   VectorXd tau_;  // tau with the dynamic LuGre friction in place of its steady state
 };
 
-/// Elastic joints, x = [q, theta, qd, thetad] (4N), by elastic_dynamics (friction in the
-/// model's static form; LuGre in its steady state). `model` has 2N coordinates.
+/// Elastic joints, x = [q, theta, qd, thetad] (4N), plus the LuGre states z (2N, on (q, theta))
+/// when some coordinate of the 2N-coordinate model has LuGre friction: x = [q, theta, qd,
+/// thetad, z]. By elastic_dynamics, with the LuGre friction sigma0 z + sigma1 zdot + F_V v in
+/// place of its steady state.
 class ElasticSystem {
  public:
   using Workspace = ElasticData;
   ElasticSystem(const Model& model, const ElasticJoints& elastic);
 
-  int state_size() const { return 4 * static_cast<int>(elastic_.K.size()); }
+  int state_size() const { return (lugre_ ? 6 : 4) * static_cast<int>(elastic_.K.size()); }
   int input_size() const { return static_cast<int>(elastic_.K.size()); }
+  bool has_lugre_states() const { return lugre_; }
   const Model& model() const { return *model_; }
   void derivative(ElasticData& data, const ConstVectorRef& x, const ConstVectorRef& tau, VectorRef xdot);
-  /// Kinetic + potential + spring energy.
+  /// Kinetic + potential + spring energy (the bristles' energy is not counted).
   double energy(ElasticData& data, const ConstVectorRef& x) const;
 
  private:
   const Model* model_;
   ElasticJoints elastic_;
+  bool lugre_;
+  VectorXd f_;  // the dynamic LuGre friction's difference from its steady state, on (q, theta)
 };
 
 /// Rigid robot in momentum form, x = [q, p] (2N), p = (M + B_m) qd, by momentum_dynamics.
@@ -67,7 +72,7 @@ class MomentumSystem {
   const Model& model() const { return *model_; }
   void derivative(Data& data, const ConstVectorRef& x, const ConstVectorRef& tau, VectorRef xdot);
   /// Kinetic + potential energy, 1/2 p^T qd + U(q).
-  double energy(Data& data, const ConstVectorRef& x);
+  double energy(Data& data, const ConstVectorRef& x) const;
 
  private:
   const Model* model_;
