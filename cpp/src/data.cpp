@@ -54,6 +54,9 @@ Data::Data(const Model& model) {
   M_tree = MatrixXd::Zero(n, n);
   MT = MatrixXd::Zero(n, N);
   J_tree = Matrix6Xd::Zero(6, n);
+  // task space (task_space.hpp)
+  Jdot = Matrix6Xd::Zero(6, N);
+  Jdot_tree = Matrix6Xd::Zero(6, n);
 }
 
 }  // namespace robodyn

@@ -11,6 +11,7 @@ pybind11_add_module(_core
   bind_elastic.cpp
   bind_analysis.cpp
   bind_simulation.cpp
+  bind_task_space.cpp
 )
 target_link_libraries(_core PRIVATE robodyn::robodyn)
 target_compile_definitions(_core PRIVATE ROBODYN_VERSION=${PROJECT_VERSION})

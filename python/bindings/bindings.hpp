@@ -17,6 +17,7 @@ void bind_kinematics(py::module_& m);  // frame placements and Jacobians
 void bind_elastic(py::module_& m);     // rotor bodies, elastic joints
 void bind_analysis(py::module_& m);    // the Coriolis matrix, dM/dt, the regressor
 void bind_simulation(py::module_& m);  // controllers and the integration loop
+void bind_task_space(py::module_& m);  // Jdot qd and Jdot of frame origins
 
 /// Throws ValueError unless `data` was built for `model` (a stale workspace would be indexed out of bounds).
 inline void check_workspace(const Model& model, const Data& data) {

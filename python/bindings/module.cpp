@@ -18,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
   robodyn::python::bind_elastic(m);
   robodyn::python::bind_analysis(m);
   robodyn::python::bind_simulation(m);
+  robodyn::python::bind_task_space(m);
 }

@@ -53,6 +53,10 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
   CHECK_NO_ALLOCATION(X = frame_placement(model, data, frame));
   CHECK_NO_ALLOCATION(jacobian(model, data, q, frame));
   CHECK_NO_ALLOCATION(jacobian(model, data, q));
+  CHECK_NO_ALLOCATION(jdot_qd(model, data, q, qd, frame));
+  CHECK_NO_ALLOCATION(jdot_qd(model, data, q, qd));
+  CHECK_NO_ALLOCATION(jacobian_derivative(model, data, q, qd, frame));
+  CHECK_NO_ALLOCATION(jacobian_derivative(model, data, q, qd));
   CHECK_NO_ALLOCATION(rnea(model, data, q, qd, qdd));
   CHECK_NO_ALLOCATION(gravity_torque(model, data, q));
   CHECK_NO_ALLOCATION(coriolis(model, data, q, qd));

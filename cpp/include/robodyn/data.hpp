@@ -66,6 +66,11 @@ struct Data {
   VectorXd q_tree, qd_tree, qdd_tree, tau_tree, tmp;
   MatrixXd M_tree, MT;  // M_tree T
   Matrix6Xd J_tree;
+
+  // task space (task_space.hpp): Jdot qd of a frame origin, Jdot (6 x N) and the tree's Jdot (6 x tree_dof);
+  // jdot_qd and jacobian_derivative also use v, a, oR, op, s0, sdot0 above
+  Vector6d Jdot_qd = Vector6d::Zero();
+  Matrix6Xd Jdot, Jdot_tree;
 };
 
 }  // namespace robodyn

@@ -19,4 +19,5 @@
 #include "robodyn/rotors.hpp"
 #include "robodyn/spatial.hpp"
 #include "robodyn/stiction.hpp"
+#include "robodyn/task_space.hpp"
 #include "robodyn/urdf.hpp"

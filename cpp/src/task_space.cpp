@@ -1,0 +1,84 @@
+#include "robodyn/task_space.hpp"
+
+#include "base_frame.hpp"
+
+namespace robodyn {
+namespace {
+
+// Throws std::invalid_argument unless `frame` indexes a frame of `model`.
+void check_frame(const Model& model, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
+    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range");
+}
+
+// The tree state of (q, qd), checked.
+detail::TreeState tree_state(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                             int frame) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  check_frame(model, frame);
+  return detail::to_tree(model, data, q, qd.data(), nullptr);
+}
+
+// forward pass in base coordinates at qdd = 0: body frames, S_i (s0), v_i = v_parent + S_i qd_i,
+// dS_i/dt = v_i x S_i (sdot0), a_i = a_parent + dS_i/dt qd_i (spatial, about the base origin)
+void velocity_pass(const Model& model, Data& data, const detail::TreeState& s) {
+  for (int i = 0; i < model.nbodies(); ++i) {
+    const int p = model.parent[i];
+    detail::base_frame(model, data, i, detail::joint_transform(model, i, s.q[i]));
+    data.v[i] = (p < 0 ? Vector6d::Zero() : data.v[p]) + data.s0[i] * s.qd[i];
+    data.sdot0[i] = cross_motion(data.v[i], data.s0[i]);
+    data.a[i] = (p < 0 ? Vector6d::Zero() : data.a[p]) + data.sdot0[i] * s.qd[i];
+  }
+}
+
+// the velocity of the point p carried by a body with spatial velocity v = [omega; v_o]
+Vector3d point_velocity(const Vector6d& v, const Vector3d& p) { return v.tail<3>() + v.head<3>().cross(p); }
+
+}  // namespace
+
+const Vector6d& jdot_qd(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                        int frame) {
+  const detail::TreeState s = tree_state(model, data, q, qd, frame);
+  data.Jdot_qd.setZero();
+  const int b = model.frames[frame].body;
+  if (b < 0) return data.Jdot_qd;  // a frame on the base does not move
+  velocity_pass(model, data, s);
+  // classical acceleration of the frame origin: a_o + alpha x p + omega x pdot
+  const Vector3d p = frame_placement(model, data, frame).p;
+  const Vector3d omega = data.v[b].head<3>(), alpha = data.a[b].head<3>();
+  data.Jdot_qd.head<3>() = data.a[b].tail<3>() + alpha.cross(p) + omega.cross(point_velocity(data.v[b], p));
+  data.Jdot_qd.tail<3>() = alpha;
+  return data.Jdot_qd;
+}
+
+const Vector6d& jdot_qd(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
+  return jdot_qd(model, data, q, qd, model.end_effector);
+}
+
+const Matrix6Xd& jacobian_derivative(const Model& model, Data& data, const ConstVectorRef& q,
+                                     const ConstVectorRef& qd, int frame) {
+  const detail::TreeState s = tree_state(model, data, q, qd, frame);
+  Matrix6Xd& Jdot = model.has_coordinate_map() ? data.Jdot_tree : data.Jdot;
+  Jdot.setZero();
+  const int b = model.frames[frame].body;
+  if (b >= 0) {
+    velocity_pass(model, data, s);
+    const Vector3d p = frame_placement(model, data, frame).p, pdot = point_velocity(data.v[b], p);
+    // each joint on the path to the base: d/dt of its column [S_lin + S_ang x p; S_ang]
+    for (int j = b; j >= 0; j = model.parent[j]) {
+      const Vector6d &S = data.s0[j], &Sdot = data.sdot0[j];
+      Jdot.col(j).head<3>() = Sdot.tail<3>() + Sdot.head<3>().cross(p) + S.head<3>().cross(pdot);
+      Jdot.col(j).tail<3>() = Sdot.head<3>();
+    }
+  }
+  if (model.has_coordinate_map()) data.Jdot.noalias() = data.Jdot_tree * model.T;  // Jdot = Jdot_tree T
+  return data.Jdot;
+}
+
+const Matrix6Xd& jacobian_derivative(const Model& model, Data& data, const ConstVectorRef& q,
+                                     const ConstVectorRef& qd) {
+  return jacobian_derivative(model, data, q, qd, model.end_effector);
+}
+
+}  // namespace robodyn
