@@ -46,6 +46,22 @@ Data::Data(const Model& model) {
   S_qd_r = VectorXd::Zero(N);
   Y = MatrixXd::Zero(N, 10 * n);
   Y_tree = MatrixXd::Zero(n, 10 * n);
+  // derivatives.hpp
+  dtau_dq = MatrixXd::Zero(N, N);
+  dtau_dqd = MatrixXd::Zero(N, N);
+  dg_dq = MatrixXd::Zero(N, N);
+  dc_dq = MatrixXd::Zero(N, N);
+  dc_dqd = MatrixXd::Zero(N, N);
+  dqdd_dq = MatrixXd::Zero(N, N);
+  dqdd_dqd = MatrixXd::Zero(N, N);
+  dqdd_dtau = MatrixXd::Zero(N, N);
+  A_lin = MatrixXd::Zero(2 * N, 2 * N);
+  B_lin = MatrixXd::Zero(2 * N, N);
+  dv_dq.assign(n, Vector6d::Zero());
+  da_dq.assign(n, Vector6d::Zero());
+  dq_tree = MatrixXd::Zero(n, n);
+  dqd_tree = MatrixXd::Zero(n, n);
+  dtree_T = MatrixXd::Zero(n, N);
   q_tree = VectorXd::Zero(n);
   qd_tree = VectorXd::Zero(n);
   qdd_tree = VectorXd::Zero(n);

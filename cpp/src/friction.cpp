@@ -28,6 +28,22 @@ double friction_torque(const JointFriction& f, double v) {
   return f.viscous * v + sliding_level(f, v, exponent) * direction(f, v);
 }
 
+double friction_derivative(const JointFriction& f, double v) {
+  const double exponent = is_lugre(f) ? 2.0 : f.stribeck_exponent;
+  const double s = direction(f, v);
+  // slope of the direction: tanh' / epsilon, or 0 for sgn (its step at v = 0 skipped)
+  const double ds = f.smoothing > 0.0 ? (1.0 - s * s) / f.smoothing : 0.0;
+  // slope of the Stribeck level (left out at v = 0, where s = 0 multiplies it)
+  double dlevel = 0.0;
+  if (f.breakaway > 0.0 && v != 0.0) {
+    const double Fc = v > 0.0 ? f.coulomb_pos : f.coulomb_neg;
+    const double x = std::abs(v / f.stribeck_velocity);
+    dlevel = -(f.breakaway - Fc) * exponent * std::pow(x, exponent - 1.0) * std::exp(-std::pow(x, exponent)) *
+             (v > 0.0 ? 1.0 : -1.0) / f.stribeck_velocity;
+  }
+  return f.viscous + sliding_level(f, v, exponent) * ds + dlevel * s;
+}
+
 const VectorXd& friction_torque(const Model& model, Data& data, const ConstVectorRef& qd) {
   detail::check_size(model, qd, "qd");
   data.tau_f.setZero();

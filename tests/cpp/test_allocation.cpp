@@ -72,6 +72,11 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
   CHECK_NO_ALLOCATION(kinetic_energy_gradient(model, data, q, qd));
   CHECK_NO_ALLOCATION(momentum_dynamics(model, data, q, qd, tau));
   CHECK_NO_ALLOCATION(forward_dynamics_stiction(model, data, q, qd, tau, 2.0));  // every joint at rest
+  CHECK_NO_ALLOCATION(rnea_derivatives(model, data, q, qd, qdd));
+  CHECK_NO_ALLOCATION(gravity_jacobian(model, data, q));
+  CHECK_NO_ALLOCATION(coriolis_derivatives(model, data, q, qd));
+  CHECK_NO_ALLOCATION(forward_dynamics_derivatives(model, data, q, qd, tau));
+  CHECK_NO_ALLOCATION(linearize(model, data, q, qd, qdd));
   CHECK(X.p.allFinite() && std::isfinite(T) && std::isfinite(U) && data.qdd.allFinite());
 }
 

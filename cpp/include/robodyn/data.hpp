@@ -62,6 +62,16 @@ struct Data {
   VectorXd S_qd_r;                       // S(q, qd) qd_r
   MatrixXd Y, Y_tree;                    // the regressor (N and tree_dof rows, 10 nbodies columns)
 
+  // ---- derivatives.hpp: rnea_derivatives, gravity_jacobian, coriolis_derivatives,
+  // forward_dynamics_derivatives, linearize (they also use s0, v, a, f, Ic, Bc0 as scratch) ----
+  MatrixXd dtau_dq, dtau_dqd;             // N x N
+  MatrixXd dg_dq;                         // G = dg/dq, N x N
+  MatrixXd dc_dq, dc_dqd;                 // C1 = dc/dq and dc/dqd, N x N
+  MatrixXd dqdd_dq, dqdd_dqd, dqdd_dtau;  // N x N
+  MatrixXd A_lin, B_lin;                  // 2N x 2N and 2N x N
+  std::vector<Vector6d> dv_dq, da_dq;     // per body, base coordinates: joint i's column of dv/dq, da/dq
+  MatrixXd dq_tree, dqd_tree, dtree_T;    // the tree's derivatives (tree_dof x tree_dof), and one times T
+
   // tree coordinates and terms behind a coordinate map (tree_dof), and scratch
   VectorXd q_tree, qd_tree, qdd_tree, tau_tree, tmp;
   MatrixXd M_tree, MT;  // M_tree T

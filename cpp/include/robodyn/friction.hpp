@@ -10,6 +10,13 @@ namespace robodyn {
 /// steady state g(v) s(v) + F_V v.
 double friction_torque(const JointFriction& friction, double v);
 
+/// d tau_f / dv of one joint at velocity v, for the law friction_torque evaluates: F_V plus the
+/// derivative of the Coulomb/Stribeck part. That part is non-smooth at v = 0 with sgn(v) (a step,
+/// whose derivative is an impulse): there the derivative is taken as F_V alone. With the tanh
+/// smoothing it is the exact derivative everywhere (at v = 0: F_V + F_S / epsilon, or F_C+ /
+/// epsilon without Stribeck term; with different levels by direction the v >= 0 side's).
+double friction_derivative(const JointFriction& friction, double v);
+
 /// tau_f(qd) (N) for every coordinate (zero without friction), as friction_torque. O(N).
 const VectorXd& friction_torque(const Model& model, Data& data, const ConstVectorRef& qd);
 

@@ -6,6 +6,7 @@
 #include "robodyn/coriolis.hpp"
 #include "robodyn/crba.hpp"
 #include "robodyn/data.hpp"
+#include "robodyn/derivatives.hpp"
 #include "robodyn/dh.hpp"
 #include "robodyn/elastic.hpp"
 #include "robodyn/energy.hpp"

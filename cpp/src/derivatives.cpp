@@ -1,0 +1,184 @@
+#include "robodyn/derivatives.hpp"
+
+#include <stdexcept>
+
+#include "base_frame.hpp"
+#include "robodyn/aba.hpp"
+#include "robodyn/crba.hpp"
+#include "robodyn/friction.hpp"
+
+namespace robodyn {
+namespace {
+
+// B(v, I) = (v x*) I - I (v x) + (I v) xbar*, (h xbar*) m = m x* h: a body's force f = I a + v x* I v
+// varies by I da + B dv (B is twice the Coriolis factor of coriolis.cpp). By 3x3 blocks, with
+// W = skew(w), U = skew(u), I = [[Ib, skew(h)], [-skew(h), m]] and I v = [n; f]:
+// [[W Ib - Ib W - U H - H U - skew(n), skew(w x h + m u) - skew(f)], [-skew(w x h + m u) - skew(f), 0]]
+Matrix6d body_variation(const Vector6d& v, const Inertia& I) {
+  const Vector3d w = v.head<3>(), u = v.tail<3>();
+  const Vector6d p = I * v;
+  const Matrix3d WI = skew(w) * I.I;
+  Matrix6d B;
+  // U H + H U = h u^T + u h^T - 2 (u . h) 1, and Ib W = -(W Ib)^T
+  B.topLeftCorner<3, 3>() = WI + WI.transpose() - I.h * u.transpose() - u * I.h.transpose() - skew(p.head<3>());
+  B.topLeftCorner<3, 3>().diagonal().array() += 2.0 * u.dot(I.h);
+  const Matrix3d K = skew(w.cross(I.h) + I.m * u), F = skew(p.tail<3>());
+  B.topRightCorner<3, 3>() = K - F;
+  B.bottomLeftCorner<3, 3>() = -K - F;
+  B.bottomRightCorner<3, 3>().setZero();
+  return B;
+}
+
+// The tree's dtau/dq into dq and, when s.qd is given, dtau/dqd into *dqd (tree_dof x tree_dof), in
+// base coordinates (Carpentier & Mansard, RSS 2018). Per joint j with parent p: S_j, dv_j = v_p x S_j,
+// da_j = a_p x S_j + v_p x dv_j (a includes the base acceleration -g). Moving q_j turns the subtree
+// of j, whose forces vary by S_j x* f + I da_j + B dv_j, so with the subtree sums Ic_i, Bc_i, F_i:
+//   dtau_i/dq_j = (Ic_i S_i) . da_j + (Bc_i^T S_i) . dv_j    for j on the path from i to the base,
+//   dtau_j/dq_i = S_j . (Ic_i da_i + Bc_i dv_i + S_i x* F_i)  for j strictly before i,
+// and for qd_j the same with da_j -> 2 dv_j, dv_j -> S_j (and no S_i x* F_i). O(N * depth).
+void tree_derivatives(const Model& model, Data& data, const detail::TreeState& s, bool with_gravity, MatrixXd& dq,
+                      MatrixXd* dqd) {
+  const int n = model.nbodies();
+  const bool moving = s.qd != nullptr;
+  const Vector6d a0 = with_gravity ? detail::base_acceleration(model) : Vector6d::Zero();
+  // forward pass: S_i, v_i, a_i, dv_i, da_i, body inertias I_i, forces f_i and B_i
+  for (int i = 0; i < n; ++i) {
+    const int p = model.parent[i];
+    detail::base_frame(model, data, i, detail::joint_transform(model, i, s.q[i]));
+    const Vector6d& S = data.s0[i];
+    const Vector6d v_p = p < 0 ? Vector6d::Zero() : data.v[p];
+    const Vector6d a_p = p < 0 ? a0 : data.a[p];
+    Vector6d &v = data.v[i], &a = data.a[i], &dv = data.dv_dq[i];
+    dv = cross_motion(v_p, S);
+    data.da_dq[i] = cross_motion(a_p, S) + cross_motion(v_p, dv);
+    v = v_p;
+    a = a_p;
+    if (moving) {
+      v += S * s.qd[i];
+      a += dv * s.qd[i];  // dS_i/dt qd_i, dS_i/dt = v_i x S_i = v_p x S_i
+    }
+    if (s.qdd) a += S * s.qdd[i];
+    const Inertia& I = data.Ic[i] = model.I[i].transformed_by_transpose(Transform{data.oR[i].transpose(), data.op[i]});
+    data.f[i] = I * a;
+    if (moving) {
+      data.f[i] += cross_force(v, I * v);
+      data.Bc0[i] = body_variation(v, I);
+    }
+  }
+  // backward pass: subtree sums Ic_i, Bc_i, F_i; row i along the path to the base, column i in the
+  // rows of the joints before i
+  dq.setZero();  // entries of joints on different branches stay zero
+  if (dqd) dqd->setZero();
+  for (int i = n - 1; i >= 0; --i) {
+    const int p = model.parent[i];
+    const Vector6d& S = data.s0[i];
+    const Inertia& Ic = data.Ic[i];
+    const Vector6d IS = Ic * S;
+    const Vector6d BS = moving ? Vector6d(data.Bc0[i].transpose() * S) : Vector6d::Zero();
+    Vector6d dF = Ic * data.da_dq[i] + cross_force(S, data.f[i]);
+    if (moving) dF.noalias() += data.Bc0[i] * data.dv_dq[i];
+    dq(i, i) = IS.dot(data.da_dq[i]) + BS.dot(data.dv_dq[i]);
+    for (int j = p; j >= 0; j = model.parent[j]) {
+      dq(i, j) = IS.dot(data.da_dq[j]) + BS.dot(data.dv_dq[j]);
+      dq(j, i) = data.s0[j].dot(dF);
+    }
+    if (dqd) {
+      Vector6d dFd = Ic * (2.0 * data.dv_dq[i]);
+      dFd.noalias() += data.Bc0[i] * S;
+      (*dqd)(i, i) = 2.0 * IS.dot(data.dv_dq[i]) + BS.dot(S);
+      for (int j = p; j >= 0; j = model.parent[j]) {
+        (*dqd)(i, j) = 2.0 * IS.dot(data.dv_dq[j]) + BS.dot(data.s0[j]);
+        (*dqd)(j, i) = data.s0[j].dot(dFd);
+      }
+    }
+    if (p < 0) continue;
+    data.Ic[p] += Ic;
+    data.f[p] += data.f[i];
+    if (moving) data.Bc0[p] += data.Bc0[i];
+  }
+}
+
+// out = T^T tree T
+void project(const Model& model, Data& data, const MatrixXd& tree, MatrixXd& out) {
+  data.dtree_T.noalias() = tree * model.T;
+  out.noalias() = model.T.transpose() * data.dtree_T;
+}
+
+// the rigid-body derivatives in the coordinates q (dqd: only with qd)
+void rigid_derivatives(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
+                       bool with_gravity, MatrixXd& dq, MatrixXd* dqd) {
+  const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
+  if (!model.has_coordinate_map()) {
+    tree_derivatives(model, data, s, with_gravity, dq, dqd);
+    return;
+  }
+  tree_derivatives(model, data, s, with_gravity, data.dq_tree, dqd ? &data.dqd_tree : nullptr);
+  project(model, data, data.dq_tree, dq);
+  if (dqd) project(model, data, data.dqd_tree, *dqd);
+}
+
+// M(q) + B_m by CRBA and its Cholesky factor in data.llt
+void factor_mass_matrix(const Model& model, Data& data, const ConstVectorRef& q) {
+  data.llt.compute(crba(model, data, q));
+  if (data.llt.info() != Eigen::Success)
+    throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+}
+
+}  // namespace
+
+InverseDynamicsDerivatives rnea_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
+                                            const ConstVectorRef& qd, const ConstVectorRef& qdd) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  detail::check_size(model, qdd, "qdd");
+  rigid_derivatives(model, data, q, qd.data(), qdd.data(), true, data.dtau_dq, &data.dtau_dqd);
+  for (std::size_t i = 0; i < model.friction.size(); ++i)
+    data.dtau_dqd(i, i) += friction_derivative(model.friction[i], qd[i]);
+  return {data.dtau_dq, data.dtau_dqd};
+}
+
+const MatrixXd& gravity_jacobian(const Model& model, Data& data, const ConstVectorRef& q) {
+  detail::check_size(model, q, "q");
+  rigid_derivatives(model, data, q, nullptr, nullptr, true, data.dg_dq, nullptr);
+  return data.dg_dq;
+}
+
+InverseDynamicsDerivatives coriolis_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
+                                                const ConstVectorRef& qd) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  rigid_derivatives(model, data, q, qd.data(), nullptr, false, data.dc_dq, &data.dc_dqd);
+  return {data.dc_dq, data.dc_dqd};
+}
+
+ForwardDynamicsDerivatives forward_dynamics_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
+                                                        const ConstVectorRef& qd, const ConstVectorRef& tau) {
+  forward_dynamics(model, data, q, qd, tau);  // qdd, and M's Cholesky factor in data.llt
+  rnea_derivatives(model, data, q, qd, data.qdd);
+  data.dqdd_dq = -data.dtau_dq;
+  data.llt.solveInPlace(data.dqdd_dq);
+  data.dqdd_dqd = -data.dtau_dqd;
+  data.llt.solveInPlace(data.dqdd_dqd);
+  data.dqdd_dtau.setIdentity();
+  data.llt.solveInPlace(data.dqdd_dtau);
+  return {data.dqdd_dq, data.dqdd_dqd, data.dqdd_dtau};
+}
+
+Linearization linearize(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                        const ConstVectorRef& qdd) {
+  rnea_derivatives(model, data, q, qd, qdd);
+  factor_mass_matrix(model, data, q);
+  const int N = model.dof();
+  // A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]]
+  data.A_lin.topLeftCorner(N, N).setZero();
+  data.A_lin.topRightCorner(N, N).setIdentity();
+  data.A_lin.bottomLeftCorner(N, N) = -data.dtau_dq;
+  data.A_lin.bottomRightCorner(N, N) = -data.dtau_dqd;
+  data.llt.solveInPlace(data.A_lin.bottomRows(N));
+  data.B_lin.topRows(N).setZero();
+  data.B_lin.bottomRows(N).setIdentity();
+  data.llt.solveInPlace(data.B_lin.bottomRows(N));
+  return {data.A_lin, data.B_lin};
+}
+
+}  // namespace robodyn
