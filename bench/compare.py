@@ -29,7 +29,7 @@ sys.path.insert(0, str(BENCH))
 from random_chain import random_urdf  # noqa: E402
 
 ALGORITHMS = ["rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "forward_dynamics", "jacobian",
-              "kinetic_energy"]
+              "kinetic_energy", "rk4_step"]
 PANDA_LOCKED = ["panda_finger_joint1", "panda_finger_joint2"]
 CHAINS = [2, 7, 15, 30, 60]
 # foundation target: these algorithms on these robots within TARGET_RATIO of Pinocchio

@@ -19,7 +19,8 @@ namespace bench {
 
 /// The algorithms, in report order.
 inline const std::vector<std::string> kAlgorithms = {
-    "rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "forward_dynamics", "jacobian", "kinetic_energy"};
+    "rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "forward_dynamics", "jacobian", "kinetic_energy",
+    "rk4_step"};
 
 /// One robot of the command line: NAME=PATH.urdf and the options given before it.
 struct RobotSpec {

@@ -98,6 +98,27 @@ std::vector<bench::Result> run(const std::string& robot, const Model& model, pin
   });
   measure("kinetic_energy",
           [&](int k) { return pinocchio::computeKineticEnergy(model, data, Ref(p.q[k]), Ref(p.qd[k])); });
+  // one RK4 step of x = [q, qd] under a held torque, dt = 1 ms: four aba calls and the vector
+  // arithmetic of robodyn's Rk4 (q integrates as a vector: nq = nv on the benchmark robots)
+  VectorXd x(2 * n), x_stage(2 * n), k1(2 * n), k2(2 * n), k3(2 * n), k4(2 * n);
+  measure("rk4_step", [&](int k) -> decltype(auto) {
+    const double dt = 1e-3;
+    const auto f = [&](const VectorXd& xs, VectorXd& xdot) {
+      xdot.head(n) = xs.tail(n);
+      xdot.tail(n) = pinocchio::aba(model, data, Ref(xs.head(n)), Ref(xs.tail(n)), Ref(p.tau[k]),
+                                    pinocchio::Convention::WORLD);
+    };
+    x << p.q[k], p.qd[k];
+    f(x, k1);
+    x_stage = x + 0.5 * dt * k1;
+    f(x_stage, k2);
+    x_stage = x + 0.5 * dt * k2;
+    f(x_stage, k3);
+    x_stage = x + dt * k3;
+    f(x_stage, k4);
+    x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    return (x);
+  });
   return out;
 }
 
