@@ -64,6 +64,7 @@ add_library(robodyn SHARED
   cpp/src/controllers.cpp
   cpp/src/coriolis.cpp
   cpp/src/regressor.cpp
+  cpp/src/closed_chain.cpp
   cpp/src/derivatives.cpp
   cpp/src/task_space.cpp
   cpp/src/dh.cpp
