@@ -16,6 +16,7 @@ from typing import Any, Callable, NamedTuple, Optional, Sequence
 import numpy as np
 
 from . import _core
+from . import task_space as _task_space
 
 _JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic}
 _DH_CONVENTIONS = {"standard": _core.DHConvention.Standard, "modified": _core.DHConvention.Modified}
@@ -625,3 +626,36 @@ class Robot:
         """The 4x4 homogeneous transform of `frame` (default: the end effector) in the base frame:
         (4, 4) or (T, 4, 4)."""
         return self._evaluate(_core.frame_placement, _core.frame_placement_batch, q, self._frame_id(frame))
+
+    # ---- task space and coordinate changes (MATH.md §4; robodyn.task_space) ----
+
+    def jdot_qd(self, q: Any, qd: Any, frame: Optional[str] = None) -> np.ndarray:
+        """Jdot(q, qd) qd, (6,) or (T, 6): the classical acceleration [a; alpha] of the origin of
+        `frame` (default: the end effector) at qdd = 0, base coordinates, rows [linear; angular],
+        so that [a; alpha] = J qdd + Jdot qd with J = jacobian(q, frame)."""
+        return self._evaluate(_core.jdot_qd, _core.jdot_qd_batch, q, qd, self._frame_id(frame))
+
+    def jacobian_derivative(self, q: Any, qd: Any, frame: Optional[str] = None) -> np.ndarray:
+        """Jdot(q, qd), (6, N) or (T, 6, N): the time derivative of jacobian(q, frame) along qd."""
+        return self._evaluate(_core.jacobian_derivative, _core.jacobian_derivative_batch, q, qd, self._frame_id(frame))
+
+    def task_space(self, q: Any, qd: Any, frame: Optional[str] = None, rows: Any = None, damping: float = 0.0,
+                   max_condition: float = _task_space.MAX_CONDITION) -> _task_space.TaskSpace:
+        """Task-space dynamics of the origin of `frame` (default: the end effector): a TaskSpace with
+        .jacobian .jdot_qd .inertia (Lambda) .mu .p .jbar .nullspace .condition, for (N,) or (T, N).
+
+        rows: the task rows of [x, y, z, wx, wy, wz] (None: all six; "linear", "angular", or a
+        sequence such as ("x", "y") for a planar arm). damping lambda > 0: Lambda = (J M^-1 J^T +
+        lambda^2 I)^-1; with damping 0 a condition number of J M^-1 J^T above max_condition raises
+        ValueError. See robodyn.task_space.task_space.
+        """
+        return _task_space.task_space(self, q, qd, frame, rows, damping, max_condition)
+
+    def coordinate_change(self, f: Callable, q: Any, qd: Any, jdot: Optional[Callable] = None,
+                          max_condition: float = _task_space.MAX_CONDITION) -> _task_space.CoordinateChange:
+        """The model M_p pdd + c_p + g_p = u_p in coordinates p = f(q), with f(q) -> (p, J), J square:
+        a CoordinateChange (.M .c .g .S .p .pd .J .Jdot .condition) that unpacks as (M_p, c_p, g_p).
+        dJ/dt comes from jdot(q, qd) when given, else by a complex step of f (exact to rounding for a
+        complex-safe f; checked). See robodyn.task_space.coordinate_change.
+        """
+        return _task_space.coordinate_change(self, f, q, qd, jdot, max_condition)
