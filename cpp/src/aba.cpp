@@ -10,15 +10,36 @@
 namespace robodyn {
 namespace {
 
-// X^T A X for a symmetric 6x6 A and X = ^i X_p = diag(E, E) [1 0; -rx 1], by blocks.
+// M skew(r): row i is m_i x r
+Matrix3d times_skew(const Matrix3d& M, const Vector3d& r) {
+  Matrix3d out;
+  for (int i = 0; i < 3; ++i) out.row(i) = M.row(i).cross(r.transpose());
+  return out;
+}
+
+// skew(r) M: column j is r x m_j
+Matrix3d skew_times(const Vector3d& r, const Matrix3d& M) {
+  Matrix3d out;
+  for (int j = 0; j < 3; ++j) out.col(j) = r.cross(M.col(j));
+  return out;
+}
+
+// E^T B E for a 3x3 block B
+template <typename Block>
+Matrix3d rotated(const Matrix3d& E, const Block& B) {
+  const Matrix3d BE = B.lazyProduct(E);
+  return E.transpose().lazyProduct(BE);
+}
+
+// X^T A X for a symmetric 6x6 A and X = ^i X_p = diag(E, E) [1 0; -rx 1]: the blocks turned to
+// the parent's axes, B = E^T A E, then shifted: C21 = B21 - B22 rx, C11 = B11 - B12 rx + rx C21.
 Matrix6d congruence(const Transform& X, const Matrix6d& A) {
-  const Matrix3d R = skew(X.r);
-  const Matrix3d B11 = X.E.transpose() * A.topLeftCorner<3, 3>() * X.E;
-  const Matrix3d B12 = X.E.transpose() * A.topRightCorner<3, 3>() * X.E;
-  const Matrix3d B22 = X.E.transpose() * A.bottomRightCorner<3, 3>() * X.E;
-  const Matrix3d C21 = B12.transpose() - B22 * R;
+  const Matrix3d B11 = rotated(X.E, A.topLeftCorner<3, 3>());
+  const Matrix3d B12 = rotated(X.E, A.topRightCorner<3, 3>());
+  const Matrix3d B22 = rotated(X.E, A.bottomRightCorner<3, 3>());
+  const Matrix3d C21 = B12.transpose() - times_skew(B22, X.r);
   Matrix6d C;
-  C.topLeftCorner<3, 3>() = B11 - B12 * R + R * C21;
+  C.topLeftCorner<3, 3>() = B11 - times_skew(B12, X.r) + skew_times(X.r, C21);
   C.bottomLeftCorner<3, 3>() = C21;
   C.topRightCorner<3, 3>() = C21.transpose();
   C.bottomRightCorner<3, 3>() = B22;
