@@ -34,6 +34,7 @@ if TYPE_CHECKING:
 ROW_NAMES = {"x": 0, "y": 1, "z": 2, "wx": 3, "wy": 4, "wz": 5}
 ROW_GROUPS = {"all": (0, 1, 2, 3, 4, 5), "linear": (0, 1, 2), "angular": (3, 4, 5)}
 MAX_CONDITION = 1e10  # default bound on the condition number of J M^-1 J^T
+ComplexWarning = getattr(np, "exceptions", np).ComplexWarning  # np.exceptions from NumPy 1.25 on
 
 Rows = Union[None, str, Sequence[Union[int, str]]]
 
@@ -174,10 +175,10 @@ def _jacobian_rate(f: Callable, q: np.ndarray, qd: np.ndarray, J: np.ndarray) ->
     hint = ("f must accept complex q and keep the imaginary part (complex-step derivative; e.g. np.cos, not "
             "math.cos, no float casts), or pass jdot(q, qd) -> dJ/dt")
     with warnings.catch_warnings():
-        warnings.simplefilter("error", np.exceptions.ComplexWarning)
+        warnings.simplefilter("error", ComplexWarning)
         try:
             Jc = np.asarray(f(q + 1j * COMPLEX_STEP * qd)[1])
-        except (TypeError, np.exceptions.ComplexWarning) as error:
+        except (TypeError, ComplexWarning) as error:
             raise ValueError(f"coordinate_change: {hint} ({error})") from None
     Jdot = np.imag(Jc) / COMPLEX_STEP
     speed = np.linalg.norm(qd)
