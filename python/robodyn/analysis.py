@@ -260,54 +260,75 @@ def counterweight(robot: Robot, link: str, direction=None, distance: Optional[fl
 @dataclass(frozen=True)
 class Bound:
     """One constant of the lecture's bounds: `estimate` found by a global search and attained at
-    `q`, and `certified`, a bound on the other side of the true value (above it for k1, k4, k6;
-    below it for k0), so that estimate <= true <= certified (k0: certified <= true <= estimate)."""
+    `q` (for a growth term k2, k3, k5, k7: about q along the unit `direction` of the unlimited
+    prismatic coordinates), and `certified`, a bound on the other side of the true value (above
+    it for k1..k7; below it for k0), so that estimate <= true <= certified (k0: certified <= true
+    <= estimate). An infinite `certified` means that no bound is certified."""
 
     estimate: float
     certified: float
     q: np.ndarray
+    direction: Optional[np.ndarray] = None
 
 
 @dataclass(frozen=True)
 class DynamicBounds:
-    """k0 <= ||M(q)|| <= k1, ||S(q, qd)|| <= k4 ||qd||, ||g(q)|| <= k6 over the box q_min..q_max
-    (induced 2-norms). Within a box the growth terms vanish: k2 = k3 = k5 = k7 = 0."""
+    """k0 <= ||M(q)|| <= k1 + k2 ||q|| + k3 ||q||^2, ||S(q, qd)|| <= (k4 + k5 ||q|| + k5_quadratic
+    ||q||^2) ||qd||, ||g(q)|| <= k6 + k7 ||q|| (induced 2-norms) over the box q_min..q_max of the
+    limited coordinates, for every value of the unlimited prismatic ones (`free`; ||q|| may be
+    read as the norm of those alone, at 0 in q_min and q_max). Without unlimited prismatic
+    joints the growth terms vanish: k2 = k3 = k5 = k7 = 0. M is quadratic, S at most quadratic
+    and g affine in those coordinates; k5_quadratic is zero unless a revolute joint sits between
+    two of them (then the lecture's linear form of the S bound does not hold)."""
 
     k0: Bound
     k1: Bound
+    k2: Bound
+    k3: Bound
     k4: Bound
+    k5: Bound
     k6: Bound
+    k7: Bound
     q_min: np.ndarray
     q_max: np.ndarray
-    k2: float = 0.0
-    k3: float = 0.0
-    k5: float = 0.0
-    k7: float = 0.0
+    free: np.ndarray
+    k5_quadratic: float = 0.0
 
     def __str__(self) -> str:
         rows = [("k0", "min lambda_min(M)", self.k0), ("k1", "max lambda_max(M)", self.k1),
                 ("k4", "max ||S|| / ||qd||", self.k4), ("k6", "max ||g||", self.k6)]
-        return "\n".join(f"{k} = {b.estimate:.6g}  ({what}; certified {'>=' if k == 'k0' else '<='} "
+        if self.free.any():
+            rows += [("k2", "||M|| growth, linear", self.k2), ("k3", "||M|| growth, quadratic", self.k3),
+                     ("k5", "||S|| / ||qd|| growth, linear", self.k5), ("k7", "||g|| growth, linear", self.k7)]
+        text = "\n".join(f"{k} = {b.estimate:.6g}  ({what}; certified {'>=' if k == 'k0' else '<='} "
                          f"{b.certified:.6g})" for k, what, b in rows)
+        if self.k5_quadratic > 0.0:
+            text += f"\n||S|| / ||qd|| also grows quadratically: {self.k5_quadratic:.6g} ||q||^2"
+        return text
+
+
+_K0_REACH = 1.0  # k0's search covers |q_i| <= 1 (m) of the unlimited prismatic coordinates
 
 
 def _box(robot: Robot, q_min, q_max) -> tuple:
-    """The search box: q_min/q_max when given, else the limits; unlimited revolute joints over
-    [-pi, pi]; unlimited prismatic joints are refused (their terms grow without bound)."""
+    """(lo, hi, free): q_min/q_max when given, else the limits; unlimited revolute joints over
+    [-pi, pi]; unlimited prismatic joints are `free`, at lo = hi = 0 (their growth is measured
+    about 0)."""
     lo = np.array(robot.limits.lower if q_min is None else q_min, dtype=float)
     hi = np.array(robot.limits.upper if q_max is None else q_max, dtype=float)
     if lo.shape != (robot.dof,) or hi.shape != (robot.dof,):
         raise ValueError(f"q_min and q_max must have shape ({robot.dof},), got {lo.shape} and {hi.shape}")
+    free = np.zeros(robot.dof, dtype=bool)
     for i, kind in enumerate(robot.joint_types):
         if np.isfinite(lo[i]) and np.isfinite(hi[i]):
             continue
         if kind == "prismatic":
-            raise ValueError(f"dynamic_bounds: prismatic joint '{robot.joint_names[i]}' has no limits: give q_min "
-                             f"and q_max")
-        lo[i], hi[i] = -np.pi, np.pi
+            free[i], lo[i], hi[i] = True, 0.0, 0.0
+        else:
+            lo[i], hi[i] = -np.pi, np.pi
     if np.any(lo > hi):
         raise ValueError(f"dynamic_bounds: q_min {lo} exceeds q_max {hi}")
-    return lo, hi
+    return lo, hi, free
 
 
 def _search(f, lo: np.ndarray, hi: np.ndarray, samples: int, seed: int, starts: int = 2, first=None,
@@ -330,10 +351,8 @@ def _search(f, lo: np.ndarray, hi: np.ndarray, samples: int, seed: int, starts: 
     return best, best_q
 
 
-def _coriolis_gain(robot: Robot, q: np.ndarray, starts: np.ndarray, iterations: int = 30) -> tuple:
-    """(max ||S(q, qd)||_2 over unit qd found from the unit vectors `starts`, the maximising qd)."""
-    n = robot.dof
-    C = robot.coriolis_matrix(np.tile(q, (n, 1)), np.eye(n))  # C[i] = S(q, e_i)
+def _trilinear_gain(C: np.ndarray, starts: np.ndarray, iterations: int = 30) -> tuple:
+    """(max ||sum_i qd_i C[i]||_2 over unit qd found from the unit vectors `starts`, the maximising qd)."""
     best, best_qd = -1.0, starts[0]
     for qd in starts:
         for _ in range(iterations):
@@ -348,39 +367,109 @@ def _coriolis_gain(robot: Robot, q: np.ndarray, starts: np.ndarray, iterations: 
     return best, best_qd
 
 
+def _coriolis_terms(robot: Robot, q: np.ndarray) -> np.ndarray:
+    """C (N, N, N) with C[i] = S(q, e_i), so that S(q, qd) = sum_i qd_i C[i]."""
+    n = robot.dof
+    return robot.coriolis_matrix(np.tile(q, (n, 1)), np.eye(n))
+
+
+def _coriolis_starts(n: int) -> np.ndarray:
+    starts = np.vstack([np.eye(n), np.random.default_rng(0).normal(size=(2 * n, n))])
+    return starts / np.linalg.norm(starts, axis=1)[:, None]
+
+
+def _coriolis_gain(robot: Robot, q: np.ndarray, starts: np.ndarray, iterations: int = 30) -> tuple:
+    """(max ||S(q, qd)||_2 over unit qd found from the unit vectors `starts`, the maximising qd)."""
+    return _trilinear_gain(_coriolis_terms(robot, q), starts, iterations)
+
+
 def coriolis_gain(robot: Robot, q: np.ndarray) -> float:
     """max over unit qd of ||S(q, qd)||_2: S = sum_i qd_i C_i is linear in qd, so the maximum of
     the trilinear form u^T S(q, qd) v over unit u, v, qd is sought by alternating maximisation
     (a higher-order power iteration, monotone but local) from each coordinate direction and 2N
     seeded random ones, keeping the best."""
-    n = robot.dof
-    starts = np.vstack([np.eye(n), np.random.default_rng(0).normal(size=(2 * n, n))])
-    return _coriolis_gain(robot, q, starts / np.linalg.norm(starts, axis=1)[:, None])[0]
+    return _coriolis_gain(robot, q, _coriolis_starts(robot.dof))[0]
 
 
 def _coriolis_search(robot: Robot, lo: np.ndarray, hi: np.ndarray, samples: int, seed: int) -> tuple:
     """k4 and where: coriolis_gain at seeded samples, then a local refinement in q that follows
     the best sample's maximising qd (one warm start, so each step costs one power iteration)."""
     value, q = _search(lambda q: coriolis_gain(robot, q), lo, hi, samples, seed, starts=0)
-    n = robot.dof
-    starts = np.vstack([np.eye(n), np.random.default_rng(0).normal(size=(2 * n, n))])
-    _, qd = _coriolis_gain(robot, q, starts / np.linalg.norm(starts, axis=1)[:, None])
+    _, qd = _coriolis_gain(robot, q, _coriolis_starts(robot.dof))
     refined, q_refined = _search(lambda x: _coriolis_gain(robot, x, qd[None], iterations=5)[0], lo, hi, 1, seed,
                                  starts=1, first=q)
     return (refined, q_refined) if refined > value else (value, q)
 
 
+def _direction(free: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The unit vector of the free coordinates along v, embedded in R^N."""
+    u = np.zeros(free.size)
+    norm = np.linalg.norm(v)
+    u[np.flatnonzero(free)] = v / norm if norm > 1e-12 else np.eye(v.size)[0]
+    return u
+
+
+def _polynomial_coefficients(F, Q: np.ndarray, U: np.ndarray) -> tuple:
+    """(F(q), the linear and the quadratic coefficient of t -> F(q + t u)) for each row q, u of
+    Q, U (T, N), exact for an F of degree <= 2 in t: F(q), (F+ - F-)/2, (F+ + F-)/2 - F(q)."""
+    T = len(Q)
+    values = F(np.concatenate([Q, Q + U, Q - U]))
+    f0, plus, minus = values[:T], values[T:2 * T], values[2 * T:]
+    return f0, 0.5 * (plus - minus), 0.5 * (plus + minus) - f0
+
+
+def _growth_search(robot: Robot, F, norm, lo, hi, free, samples: int, seed: int) -> tuple:
+    """The largest norm of the linear and of the quadratic coefficient of F along a unit
+    direction of the free coordinates, over the box and the directions: ((value, q, u) each)."""
+    n_free = int(free.sum())
+    lo_x, hi_x = np.concatenate([lo, -np.ones(n_free)]), np.concatenate([hi, np.ones(n_free)])
+
+    def coefficients(X):
+        U = np.array([_direction(free, x[robot.dof:]) for x in X])
+        return _polynomial_coefficients(F, X[:, :robot.dof], U)
+
+    out = []
+    for k in (1, 2):
+        def batch(X, k=k):
+            return norm(coefficients(X)[k])
+        value, x = _search(lambda x: float(batch(x[None])[0]), lo_x, hi_x, samples, seed, f_batch=batch)
+        out.append((value, x[:robot.dof], _direction(free, x[robot.dof:])))
+    return out
+
+
+def _coriolis_growth(robot: Robot, lo, hi, free, samples: int, seed: int) -> tuple:
+    """As _growth_search for S(q, qd)/||qd||: the gains of its linear and quadratic coefficients."""
+    n = robot.dof
+
+    def C(Q):  # (T, N, N, N): C[t, i] = S(q_t, e_i)
+        T = len(Q)
+        return robot.coriolis_matrix(np.repeat(Q, n, axis=0), np.tile(np.eye(n), (T, 1))).reshape(T, n, n, n)
+
+    def gains(C_batch):
+        return np.array([_trilinear_gain(c, _coriolis_starts(n), iterations=10)[0] for c in C_batch])
+
+    return _growth_search(robot, C, gains, lo, hi, free, max(samples // 8, 2), seed)
+
+
+def _rounded(found: tuple, scale: float) -> tuple:
+    """(value, q, u) with a value below 1e-12 scale set to 0."""
+    return (0.0 if found[0] <= 1e-12 * scale else found[0],) + tuple(found[1:])
+
+
 def dynamic_bounds(robot: Robot, q_min=None, q_max=None, samples: int = 200, seed: int = 0) -> DynamicBounds:
-    """The lecture's k0, k1, k4, k6 over the box q_min..q_max ((N,) each; default the joint
-    limits, an unlimited revolute joint over a full turn; an unlimited prismatic joint needs
-    q_min/q_max), with the configurations that attain them and certified bounds.
+    """The lecture's k0..k7 over the box q_min..q_max ((N,) each; default the joint limits, an
+    unlimited revolute joint over a full turn), with the configurations that attain them and
+    certified bounds. Unlimited prismatic joints are free: M, S and g grow with them, and k2, k3,
+    k5 (k5_quadratic), k7 bound that growth for every value (see DynamicBounds); k0 is then
+    sought over |q_i| <= 1 of those coordinates (an estimate >= the true infimum all the same).
 
     Estimates: a global search (`samples` seeded configurations, then local refinement with
-    scipy.optimize); for k4 the inner maximum over unit qd is coriolis_gain. An estimate can only
-    miss the extreme, never overshoot it: estimate <= true value (>= for k0).
+    scipy.optimize); for k4 the inner maximum over unit qd is coriolis_gain; growth terms from
+    the exact polynomial coefficients along unit directions of the free coordinates. An estimate
+    can only miss the extreme, never overshoot it: estimate <= true value (>= for k0).
     Certified bounds (per-body terms, see certified_bounds): true value <= certified (>= for k0).
     """
-    lo, hi = _box(robot, q_min, q_max)
+    lo, hi, free = _box(robot, q_min, q_max)
 
     def eig(q: np.ndarray, k: int) -> np.ndarray:
         # eigenvalue k of M(q), for one q (N,) or a batch (T, N)
@@ -389,12 +478,30 @@ def dynamic_bounds(robot: Robot, q_min=None, q_max=None, samples: int = 200, see
     def gravity_norm(q: np.ndarray) -> np.ndarray:
         return np.linalg.norm(robot.gravity_torque(q), axis=-1)
 
-    k0, q0 = _search(lambda q: -float(eig(q, 0)), lo, hi, samples, seed, f_batch=lambda Q: -eig(Q, 0))
+    reach = np.where(free, _K0_REACH, 0.0)
+    k0, q0 = _search(lambda q: -float(eig(q, 0)), lo - reach, hi + reach, samples, seed, f_batch=lambda Q: -eig(Q, 0))
     k1, q1 = _search(lambda q: float(eig(q, -1)), lo, hi, samples, seed, f_batch=lambda Q: eig(Q, -1))
     k6, q6 = _search(lambda q: float(gravity_norm(q)), lo, hi, samples, seed, f_batch=gravity_norm)
     k4, q4 = _coriolis_search(robot, lo, hi, max(samples // 4, 1), seed)
-    c0, c1, c4, c6 = certified_bounds(robot, lo, hi)
-    return DynamicBounds(Bound(-k0, c0, q0), Bound(k1, c1, q1), Bound(k4, c4, q4), Bound(k6, c6, q6), lo, hi)
+    c = certified_bounds(robot, lo, hi, free)
+    centre = 0.5 * (lo + hi)
+    zero = (0.0, centre, None)
+    k2 = k3 = k5 = k7 = zero
+    k5_quadratic = 0.0
+    if free.any():
+        k2, k3 = _growth_search(robot, robot.mass_matrix, lambda A: np.linalg.norm(A, 2, axis=(-2, -1)), lo, hi,
+                                free, samples, seed)
+        k7, _ = _growth_search(robot, robot.gravity_torque, lambda G: np.linalg.norm(G, axis=-1), lo, hi, free,
+                               samples, seed)
+        k5, quadratic = _coriolis_growth(robot, lo, hi, free, samples, seed)
+        # rounding in the coefficient differences: zero below 1e-12 of the matching scale
+        k2, k3 = _rounded(k2, k1), _rounded(k3, k1)
+        k5, k7 = _rounded(k5, max(k4, k1)), _rounded(k7, max(k6, k1))
+        k5_quadratic = quadratic[0] if quadratic[0] > 1e-9 * max(k4, k5[0], 1e-300) else 0.0
+    return DynamicBounds(Bound(-k0, c["k0"], q0), Bound(k1, c["k1"], q1), Bound(k2[0], c["k2"], k2[1], k2[2]),
+                         Bound(k3[0], c["k3"], k3[1], k3[2]), Bound(k4, c["k4"], q4),
+                         Bound(k5[0], c["k5"], k5[1], k5[2]), Bound(k6, c["k6"], q6),
+                         Bound(k7[0], c["k7"], k7[1], k7[2]), lo, hi, free, float(k5_quadratic))
 
 
 def _body_inertias(robot: Robot) -> tuple:
@@ -409,16 +516,19 @@ def _body_inertias(robot: Robot) -> tuple:
     return m, c, np.array(iota)
 
 
-def carried_distances(robot: Robot, lo: np.ndarray, hi: np.ndarray) -> tuple:
-    """(carries, rho), (N, nbodies) each: carries[i, b] when joint i moves body b, and then
-    rho[i, b] >= |p_c,b - o_i| over the box (0 elsewhere), o_i a point of the axis of revolute
-    joint i (the origin of body i for a prismatic joint).
+def carried_distances(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) -> tuple:
+    """(carries, rho, sigma), (N, nbodies) each: carries[i, b] when joint i moves body b, and then
+    |p_c,b - o_i| <= rho[i, b] + sigma[i, b] ||d|| over the box (0 elsewhere), o_i a point of the
+    axis of revolute joint i (the origin of body i for a prismatic joint), d the `free`
+    (unlimited prismatic) coordinates, at 0 in the box.
 
     Along the path i = j_0, j_1, ..., j_m = b, each step o_{j_k+1} - o_{j_k} has a fixed length
     when joint j_k+1 is revolute (o_{j_k+1} lies on its axis, fixed in both bodies it joins) and
     grows at most by the half-stroke of a prismatic joint from the centre of the box, where it is
-    measured; p_c,b - o_b is fixed in body b. A tree without a coordinate map."""
+    measured, or by |d_k| for a free one (sum |d_k| <= sqrt(count) ||d||); p_c,b - o_b is fixed in
+    body b. A tree without a coordinate map."""
     q = 0.5 * (lo + hi)
+    free = np.zeros(robot.dof, dtype=bool) if free is None else free
     _, c, _ = _body_inertias(robot)
     n = robot.dof
     carries = np.zeros((n, n), dtype=bool)  # carries[i, b]: joint i moves body b
@@ -430,47 +540,61 @@ def carried_distances(robot: Robot, lo: np.ndarray, hi: np.ndarray) -> tuple:
         o[b] = X[:3, 3] + (np.cross(J[3:, b], J[:3, b]) if revolute else 0.0)
         p_c[b] = X[:3, :3] @ c[b] + X[:3, 3]
     stroke = np.where(np.array(robot.joint_types) == "prismatic", 0.5 * (hi - lo), 0.0)
-    rho = np.zeros((n, n))
+    rho, sigma = np.zeros((n, n)), np.zeros((n, n))
     for b in range(n):
         for i in np.flatnonzero(carries[:, b]):
             path = [j for j in range(i, b + 1) if carries[j, b] and carries[i, j]]
             steps = sum(np.linalg.norm(o[k] - o[j]) + stroke[k] for j, k in zip(path, path[1:]))
             rho[i, b] = steps + np.linalg.norm(p_c[b] - o[b])
-    return carries, rho
+            sigma[i, b] = np.sqrt(sum(free[k] for k in path[1:]))
+    return carries, rho, sigma
 
 
-def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray) -> tuple:
-    """Bounds (c0, c1, c4, c6) with c0 <= k0, k1 <= c1, k4 <= c4, k6 <= c6 over the box, from
-    sums of per-body terms (m_b, CoM, largest principal moment iota_b; rho of carried_distances):
+def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) -> dict:
+    """Bounds c["k0"] <= k0 and k <= c[k] for k1..k7 over the box (and every value of the `free`
+    coordinates d), from sums of per-body terms (m_b, CoM, largest principal moment iota_b; rho,
+    sigma of carried_distances, so that the lever arm is at most rho + sigma ||d||):
 
-    - ||M|| <= trace M_rigid + lambda_max(B_m), m_ii <= sum_b (m_b rho_ib^2 + iota_b) for a revolute
-      joint i and sum_b m_b for a prismatic one (sums over the bodies joint i carries): c1;
-    - |g_i| <= |g| sum_b m_b rho_ib (revolute), |g| sum_b m_b (prismatic); c6 = the norm of these;
-    - x^T M y (unit x, y) is a trigonometric polynomial of degree <= 2 in each revolute coordinate
-      and a polynomial of degree <= 2 in each prismatic one, bounded by c1r = trace bound, so
-      ||dM/dq_j|| <= D_j = 2 c1r (Bernstein) or 8 c1r / (q_max,j - q_min,j) (Markov), 0 when M
-      does not depend on q_j (coupling_structure); S = Mdot/2 + (X - X^T)/2 with the columns
-      X e_j = dM/dq_j qd gives ||S|| <= 1.5 sqrt(sum_j D_j^2) ||qd||: c4;
+    - ||M|| <= trace M_rigid + lambda_max(B_m), m_ii <= sum_b (m_b (rho_ib + sigma_ib ||d||)^2 +
+      iota_b) for a revolute joint i and sum_b m_b for a prismatic one (sums over the bodies joint
+      i carries): the constant, linear and quadratic parts give c1, c2, c3;
+    - |g_i| <= |g| sum_b m_b (rho_ib + sigma_ib ||d||) (revolute), |g| sum_b m_b (prismatic):
+      the norms of the two parts give c6, c7;
+    - without free coordinates, x^T M y (unit x, y) is a trigonometric polynomial of degree <= 2
+      in each revolute coordinate and a polynomial of degree <= 2 in each prismatic one, bounded
+      by c1r = trace bound, so ||dM/dq_j|| <= D_j = 2 c1r (Bernstein) or 8 c1r / (q_max,j -
+      q_min,j) (Markov), 0 when M does not depend on q_j (coupling_structure); S = Mdot/2 + (X -
+      X^T)/2 with the columns X e_j = dM/dq_j qd gives ||S|| <= 1.5 sqrt(sum_j D_j^2) ||qd||:
+      c4 (c5 = 0). With free coordinates Markov's bound does not apply: c4 = c5 = inf;
     - M + B_m >= B_m: c0 = lambda_min(B_m) (0 without motors).
 
     A coordinate map (rotor bodies, couplings of tree joints) breaks the per-joint argument:
-    then c1 = c4 = c6 = inf.
+    then c1..c7 = inf.
     """
+    free = np.zeros(robot.dof, dtype=bool) if free is None else free
     B = robot.reflected_inertia
-    c0 = max(float(np.linalg.eigvalsh(B)[0]), 0.0)
+    c = {"k0": max(float(np.linalg.eigvalsh(B)[0]), 0.0)}
     if robot._model.has_coordinate_map:
-        return c0, np.inf, np.inf, np.inf
+        return c | {k: np.inf for k in ("k1", "k2", "k3", "k4", "k5", "k6", "k7")}
     m, _, iota = _body_inertias(robot)
-    carries, rho = carried_distances(robot, lo, hi)
+    carries, rho, sigma = carried_distances(robot, lo, hi, free)
     revolute = np.array(robot.joint_types) == "revolute"
-    m_ii = np.where(revolute, (carries * (m * rho**2 + iota)).sum(axis=1), (carries * m).sum(axis=1))
-    g_i = np.linalg.norm(robot.gravity) * np.where(revolute, (m * rho).sum(axis=1), (carries * m).sum(axis=1))
-    c1r = float(m_ii.sum())
+    mass = (carries * m).sum(axis=1)
+    m_ii = [np.where(revolute, (carries * (m * rho**2 + iota)).sum(axis=1), mass),
+            np.where(revolute, 2.0 * (m * rho * sigma).sum(axis=1), 0.0),
+            np.where(revolute, (m * sigma**2).sum(axis=1), 0.0)]
+    g0 = np.linalg.norm(robot.gravity)
+    g_i = [g0 * np.where(revolute, (m * rho).sum(axis=1), mass), g0 * np.where(revolute, (m * sigma).sum(axis=1), 0.0)]
+    c1r = float(m_ii[0].sum())
+    c |= {"k1": c1r + float(np.linalg.eigvalsh(B)[-1]), "k2": float(m_ii[1].sum()), "k3": float(m_ii[2].sum()),
+          "k6": float(np.linalg.norm(g_i[0])), "k7": float(np.linalg.norm(g_i[1]))}
+    if free.any():
+        return c | {"k4": np.inf, "k5": np.inf}
     depends = np.array([any(k in entry for row in coupling_structure(robot).depends_on for entry in row)
                         for k in range(robot.dof)])
     with np.errstate(divide="ignore"):
         D = np.where(depends, np.where(revolute, 2.0 * c1r, 8.0 * c1r / (hi - lo)), 0.0)
-    return c0, c1r + float(np.linalg.eigvalsh(B)[-1]), 1.5 * float(np.linalg.norm(D)), float(np.linalg.norm(g_i))
+    return c | {"k4": 1.5 * float(np.linalg.norm(D)), "k5": 0.0}
 
 
 # ---- the parallelogram arm (lecture, closed kinematic chains) ----

@@ -135,7 +135,8 @@ def _structure(robot):
 
 
 def _bounds(robot):
-    title = "bounds over the joint limits (unlimited revolute joints: a full turn; quick search, certified bounds)"
+    title = ("bounds over the joint limits (unlimited revolute joints: a full turn; unlimited prismatic joints: "
+             "growth terms; quick search, certified bounds)")
     try:
         bounds = analysis.dynamic_bounds(robot, samples=40)
     except ValueError as error:

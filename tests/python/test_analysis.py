@@ -247,7 +247,8 @@ def test_2r_bounds_match_the_closed_forms():
     x, y = np.cos(t), np.sin(t)
     S = a2 * np.array([[-y, -(x + y)], [x, np.zeros_like(x)]]).transpose(2, 0, 1)
     np.testing.assert_allclose(b.k4.estimate, np.linalg.norm(S, 2, axis=(1, 2)).max(), rtol=1e-6)
-    assert b.k2 == b.k3 == b.k5 == b.k7 == 0.0
+    assert b.k2.estimate == b.k3.estimate == b.k5.estimate == b.k7.estimate == 0.0
+    assert b.k2.certified == b.k3.certified == b.k5.certified == b.k7.certified == 0.0
     assert_ordered(b)
 
 
@@ -305,9 +306,67 @@ def test_coordinate_maps_are_bounded_but_not_certified():
     assert b.k1.estimate > 0.25
 
 
-def test_bounds_need_a_box_for_prismatic_joints():
-    with pytest.raises(ValueError, match="prismatic joint 'joint1' has no limits"):
-        analysis.dynamic_bounds(rd.models.pr())
+def polar_rp(m1=2.0, lc1=0.3, I1=0.05, m2=1.5, c=0.2, I2=0.02):
+    """A revolute joint about z, then a prismatic joint along the link (x), unlimited; vertical
+    x-y plane. m11 = I1 + m1 lc1^2 + I2 + m2 (d + c)^2, m22 = m2, m12 = 0;
+    g = ((m1 lc1 + m2 (d + c)) g0 cos q1, m2 g0 sin q1); S = m2 (d + c) [[d', q1'], [-q1', 0]]."""
+    robot = rd.Robot(gravity=(0.0, -9.81, 0.0))
+    robot.add_body("link1", mass=m1, com=(lc1, 0, 0), inertia=np.diag([0.0, I1, I1]))
+    robot.add_body("link2", parent="link1", joint="prismatic", axis=(1, 0, 0), mass=m2, com=(c, 0, 0),
+                   inertia=np.diag([0.0, I2, I2]))
+    return robot
+
+
+def test_unlimited_prismatic_growth_terms_match_the_closed_forms():
+    m1, lc1, I1, m2, c, I2, g0 = 2.0, 0.3, 0.05, 1.5, 0.2, 0.02, 9.81
+    b = analysis.dynamic_bounds(polar_rp(m1, lc1, I1, m2, c, I2))
+    assert list(b.free) == [False, True]
+    a = I1 + m1 * lc1**2 + I2 + m2 * c**2
+    # ||M|| = max(m11, m22), m11 = a + 2 m2 c d + m2 d^2: the coefficients of d
+    np.testing.assert_allclose([b.k1.estimate, b.k2.estimate, b.k3.estimate], [max(a, m2), 2 * m2 * c, m2],
+                               rtol=1e-9)
+    # g = g(d = 0) + d (m2 g0 cos q1, 0)
+    np.testing.assert_allclose(b.k7.estimate, m2 * g0, rtol=1e-9)
+    q1 = np.linspace(-np.pi, np.pi, 200001)
+    g_0 = np.hypot((m1 * lc1 + m2 * c) * g0 * np.cos(q1), m2 * g0 * np.sin(q1))
+    np.testing.assert_allclose(b.k6.estimate, g_0.max(), rtol=1e-9)
+    # S grows linearly: its gain over unit qd, times m2 (d + c)
+    t = np.linspace(0, np.pi, 20001)
+    gain = np.linalg.norm(np.array([[np.sin(t), np.cos(t)], [-np.cos(t), 0 * t]]).transpose(2, 0, 1), 2,
+                          axis=(1, 2)).max()
+    np.testing.assert_allclose([b.k4.estimate, b.k5.estimate], [m2 * c * gain, m2 * gain], rtol=1e-6)
+    assert b.k5_quadratic == 0.0
+    assert_ordered(b)
+    for k in (b.k1, b.k2, b.k3, b.k6, b.k7):
+        assert np.isfinite(k.certified)
+    assert np.isinf(b.k4.certified) and np.isinf(b.k5.certified)
+    # the bounds hold far out along the free coordinate
+    rng = np.random.default_rng(3)
+    Q = np.column_stack([rng.uniform(-np.pi, np.pi, 500), rng.uniform(-50.0, 50.0, 500)])
+    d = np.abs(Q[:, 1])
+    norm_M = np.linalg.norm(polar_rp().mass_matrix(Q), 2, axis=(1, 2))
+    assert np.all(norm_M <= b.k1.estimate + b.k2.estimate * d + b.k3.estimate * d**2 + 1e-9)
+    assert np.all(norm_M <= b.k1.certified + b.k2.certified * d + b.k3.certified * d**2)
+    norm_g = np.linalg.norm(polar_rp().gravity_torque(Q), axis=1)
+    assert np.all(norm_g <= b.k6.certified + b.k7.certified * d)
+    assert np.all(norm_g <= b.k6.estimate + b.k7.estimate * d + 1e-9)
+
+
+def test_a_revolute_joint_between_prismatic_ones_makes_s_grow_quadratically():
+    """Planar R P R P: m11 holds 2 m4 d2 d4 cos(q3), whose q3-derivative enters S with d2 d4."""
+    robot = rd.Robot(gravity=(0.0, -9.81, 0.0))
+    rod = np.diag([0.0, 0.01, 0.01])
+    robot.add_body("link1", mass=0.5, com=(0.1, 0, 0), inertia=rod)
+    robot.add_body("slider2", parent="link1", joint="prismatic", axis=(1, 0, 0), mass=1.0, inertia=rod)
+    robot.add_body("link3", parent="slider2", mass=0.5, com=(0.1, 0, 0), inertia=rod)
+    robot.add_body("slider4", parent="link3", joint="prismatic", axis=(1, 0, 0), mass=0.8, inertia=rod)
+    b = analysis.dynamic_bounds(robot, samples=60)
+    assert list(b.free) == [False, True, False, True] and b.k5_quadratic > 0.0
+    assert "grows quadratically" in str(b)
+    # along d2 = d4 = d at q3 = pi/2 the gain of S grows like d^2
+    q = lambda d: np.array([0.0, d, np.pi / 2, d])
+    gains = [analysis.coriolis_gain(robot, q(d)) for d in (100.0, 200.0)]
+    assert 3.5 < gains[1] / gains[0] < 4.5
 
 
 # ---- robodyn inspect ----
@@ -319,4 +378,4 @@ def test_inspect_shows_structure_and_bounds():
     assert "0  g2(q2, q3)  g3(q2, q3)" in text
     assert "k1 = 0.809749" in text and "k6 = 12.5053" in text
     assert "k0 =" not in cli.summary(rd.models.articulated_3r(), "3r", bounds=False)
-    assert "not computed: dynamic_bounds: prismatic joint 'joint1' has no limits" in cli.summary(rd.models.pr(), "pr")
+    assert "k3 = 0  (||M|| growth, quadratic" in cli.summary(rd.models.pr(), "pr")
