@@ -4,6 +4,9 @@
     robodyn bench [robodyn_bench arguments]       (also the robodyn_bench console script)
     robodyn simulate <built-in | robot.urdf> [--t-final 5] [--dt 1e-3] [--control pdgravity]
                      [--q0 Q1,Q2,...] [--out run.csv] [--plot run.png]
+    robodyn demo [--out demo] [--nodes 81] [--energy-duration T]
+    robodyn torques | scale | optimize <built-in | robot.urdf> [--q0 ...] [--q1 ...] [--duration T]
+                     [--tau-max T1,T2,...] [--objective time | energy] ...
 
 ``inspect`` prints a robot's joints, masses, M(q) and g(q) at its home configuration, the
 structure of M and g and the bounds on the dynamic terms (robodyn.analysis);
@@ -264,6 +267,240 @@ def _add_simulate_parser(commands):
     run.add_argument("--plot", metavar="run.png", help="plot q, tau and energy (needs matplotlib)")
 
 
+# ---- motions: demo, torques, scale, optimize ----
+MOTION_PROFILES = ("cubic", "quintic")
+
+
+def _values(text, name, n):
+    """Comma-separated numbers for the n joints; a single number is repeated."""
+    try:
+        values = np.array([float(v) for v in text.split(",")])
+    except ValueError:
+        raise UsageError(f"{name} must be comma-separated numbers, got '{text}'") from None
+    if values.size == 1:
+        values = np.full(n, values[0])
+    if values.size != n:
+        raise UsageError(f"{name} has {values.size} values, the robot has {n} joints")
+    return values
+
+
+def motion_task(args, robot):
+    """(q0, q1, duration, tau_max) of a motion command. planar_2r defaults to the lecture's task
+    (robodyn.demo.LECTURE); other robots start at home, need --q1, last 1 s and use their effort
+    limits (tau_max None when some are unknown)."""
+    from .demo import LECTURE
+
+    lecture = args.robot == "planar_2r"
+    home, _ = home_configuration(robot.limits.lower, robot.limits.upper)
+    q0 = _values(args.q0, "--q0", robot.dof) if args.q0 else (np.array(LECTURE["q_start"]) if lecture else home)
+    if args.q1:
+        q1 = _values(args.q1, "--q1", robot.dof)
+    elif lecture:
+        q1 = np.array(LECTURE["q_goal"])
+    else:
+        raise UsageError("give the goal configuration --q1 (only planar_2r has a default, the lecture's task)")
+    duration = args.duration if args.duration else (LECTURE["duration"] if lecture else 1.0)
+    if args.tau_max:
+        tau_max = _values(args.tau_max, "--tau-max", robot.dof)
+    elif lecture:
+        tau_max = np.array(LECTURE["tau_max"])
+    else:
+        effort = robot.limits.effort
+        tau_max = effort if np.all(np.isfinite(effort)) else None
+    return q0, q1, duration, tau_max
+
+
+def _motion_profile(args, q0, q1, duration):
+    from . import trajectory
+    return getattr(trajectory, args.profile)(q0, q1, duration)
+
+
+def _peaks(names, tau, t, tau_max, label="tau"):
+    """Lines: the largest |tau_i| of each joint, when, and against its limit."""
+    lines = []
+    for i, name in enumerate(names):
+        k = int(np.abs(tau[:, i]).argmax())
+        violated = tau_max is not None and abs(tau[k, i]) > tau_max[i] * (1 + 1e-6)  # beyond the solver's tolerance
+        limit = "" if tau_max is None else f" (limit {_num(tau_max[i])}" + (", VIOLATED)" if violated else ")")
+        lines.append(f"  max |{label}| of {name}: {_num(abs(tau[k, i]))} at t = {_num(t[k])} s{limit}")
+    return lines
+
+
+def _write_csv(path, robot, t, q, qd, qdd, tau, extra=()):
+    """t, q, qd, qdd, tau (and extra (name, (T, N)) pairs) per joint as CSV."""
+    names = robot.joint_names
+    blocks = [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)] + list(extra)
+    columns = ["t"] + [f"{label}_{n}" for label, _ in blocks for n in names]
+    table = np.column_stack([t] + [values for _, values in blocks])
+    np.savetxt(path, table, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
+
+
+def torques_main(args):
+    """`robodyn torques`: tau and g along a rest-to-rest cubic or quintic (inverse dynamics)."""
+    try:
+        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=[j for j in args.lock.split(",") if j])
+        q0, q1, duration, tau_max = motion_task(args, robot)
+        traj = _motion_profile(args, q0, q1, duration)
+    except (UsageError, ValueError) as error:
+        print(f"robodyn torques: {error}", file=sys.stderr)
+        return 2
+    t = traj.times(args.samples)
+    q, qd, qdd = traj.sample(t)
+    tau, g = robot.inverse_dynamics(q, qd, qdd), robot.gravity_torque(q)
+    print(f"{robot.name or args.robot}: {args.profile} from q = [{', '.join(_num(v) for v in q0)}] to "
+          f"[{', '.join(_num(v) for v in q1)}] in {_num(duration)} s, {args.samples} samples")
+    shown = np.unique(np.linspace(0, t.size - 1, min(t.size, 11)).round().astype(int))
+    header = ["t [s]"] + [f"tau_{n}" for n in robot.joint_names] + [f"g_{n}" for n in robot.joint_names]
+    rows = [[_num(t[k])] + [_num(v) for v in tau[k]] + [_num(v) for v in g[k]] for k in shown]
+    print("\n".join(_table(rows, header)))
+    print("\n".join(_peaks(robot.joint_names, tau, t, tau_max) + _peaks(robot.joint_names, g, t, None, "g")))
+    if args.out:
+        _write_csv(args.out, robot, t, q, qd, qdd, tau, [("g", g)])
+    if args.plot:
+        from . import demo
+        try:
+            demo.plot_torques([demo.Motion(args.profile, t, q, qd, qdd, tau, g, 0.0)],
+                              np.full(robot.dof, np.inf) if tau_max is None else tau_max, Path(args.plot),
+                              f"{robot.name or args.robot}: {args.profile} in {_num(duration)} s")
+        except ImportError as error:
+            print(f"robodyn torques: {error}", file=sys.stderr)
+            return 2
+    return 0
+
+
+def scale_main(args):
+    """`robodyn scale`: the smallest uniform time scaling k of a cubic or quintic under torque limits."""
+    from . import time_scaling
+    try:
+        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=[j for j in args.lock.split(",") if j])
+        q0, q1, duration, tau_max = motion_task(args, robot)
+        if tau_max is None:
+            raise UsageError("the robot's effort limits are unknown: give --tau-max")
+        tau_min = None if args.tau_min is None else _values(args.tau_min, "--tau-min", robot.dof)
+        traj = _motion_profile(args, q0, q1, duration)
+        t = traj.times(args.samples)
+        q, qd, qdd = traj.sample(t)
+        tau, g = robot.inverse_dynamics(q, qd, qdd), robot.gravity_torque(q)
+        found = time_scaling.active_constraint(tau, g, tau_max, tau_min)
+    except (UsageError, ValueError) as error:
+        print(f"robodyn scale: {error}", file=sys.stderr)
+        return 2
+    print(f"{robot.name or args.robot}: {args.profile} in T = {_num(duration)} s, limits tau_max = "
+          f"[{', '.join(_num(v) for v in tau_max)}]" + ("" if tau_min is None else
+                                                        f", tau_min = [{', '.join(_num(v) for v in tau_min)}]"))
+    print("\n".join(_peaks(robot.joint_names, tau, t, tau_max)))
+    if found.sample < 0:
+        print("  the motion has no dynamic part (tau = g): any speed meets the limits")
+        return 0
+    k = found.factor
+    verdict = "slow down" if k > 1 else "could be faster"
+    print(f"minimum uniform time scaling k = {_num(k)} ({verdict}): T' = k T = {_num(k * duration)} s")
+    print(f"  decided by {robot.joint_names[found.joint]} at t = {_num(t[found.sample])} s "
+          f"(t_s = {_num(k * t[found.sample])} s), {found.side} limit {_num(found.limit)}")
+    tau_s = time_scaling.scaled_torque(tau, g, k)
+    print("\n".join(_peaks(robot.joint_names, tau_s, k * t, tau_max, "tau_s")))
+    if robot.friction.viscous.any() or robot.friction.coulomb.any():
+        print("  note: the robot has friction, which the scaling law (tau - g)/k^2 + g neglects")
+    return 0
+
+
+def optimize_main(args):
+    """`robodyn optimize`: the minimum-time or minimum-energy motion (robodyn.optimal, IPOPT)."""
+    from . import optimal, time_scaling
+    try:
+        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=[j for j in args.lock.split(",") if j])
+        q0, q1, duration, tau_max = motion_task(args, robot)
+        if args.objective == "time":
+            if tau_max is None:
+                raise UsageError("minimum time needs torque limits: give --tau-max")
+            result = optimal.minimum_time(robot, q0, q1, tau_max, nodes=args.nodes)
+        else:
+            result = optimal.minimum_energy(robot, q0, q1, duration, tau_max=tau_max, nodes=args.nodes)
+    except (UsageError, ValueError, ImportError) as error:
+        print(f"robodyn optimize: {error}", file=sys.stderr)
+        return 2
+    stats = result.solver_stats
+    print(f"{robot.name or args.robot}: minimum {args.objective} from q = [{', '.join(_num(v) for v in q0)}] to "
+          f"[{', '.join(_num(v) for v in q1)}]" + ("" if tau_max is None else
+                                                   f", tau_max = [{', '.join(_num(v) for v in tau_max)}]"))
+    print(f"  T = {_num(result.duration)} s, E = int tau^T tau dt = {_num(result.energy)}")
+    print(f"  IPOPT: {stats['status']}, {stats['iterations']} iterations, {stats['time']:.2f} s, {stats['nodes']} nodes; "
+          f"largest torque excess between samples {stats['max_torque_violation']:.2g}")
+    print("\n".join(_peaks(robot.joint_names, result.tau, result.t, tau_max)))
+    if args.objective == "time":
+        traj = _motion_profile(args, q0, q1, 1.0)
+        q, qd, qdd = traj.sample(traj.times(args.samples))
+        tau, g = robot.inverse_dynamics(q, qd, qdd), robot.gravity_torque(q)
+        try:
+            k = time_scaling.minimum_factor(tau, g, tau_max)
+            print(f"  the uniformly scaled {args.profile} needs {_num(k)} s")
+        except ValueError as error:
+            print(f"  the uniformly scaled {args.profile} cannot meet the limits: {error}")
+    if args.out:
+        _write_csv(args.out, robot, result.t, result.q, result.qd, result.qdd, result.tau)
+    if args.plot:
+        from . import demo
+        try:
+            motion = demo.Motion(f"minimum {args.objective}", result.t, result.q, result.qd, result.qdd, result.tau,
+                                 robot.gravity_torque(result.q), result.energy)
+            demo.plot_torques([motion], np.full(robot.dof, np.inf) if tau_max is None else tau_max, Path(args.plot),
+                              f"{robot.name or args.robot}: minimum {args.objective}, T = {_num(result.duration)} s")
+        except ImportError as error:
+            print(f"robodyn optimize: {error}", file=sys.stderr)
+            return 2
+    return 0
+
+
+def demo_main(args):
+    """`robodyn demo`: the lecture's example end to end (robodyn.demo)."""
+    from . import demo
+    try:
+        demo.run(args.out, nodes=args.nodes, energy_duration=args.energy_duration)
+    except (ImportError, ValueError) as error:
+        print(f"robodyn demo: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _add_motion_parsers(commands):
+    robot_help = f"a built-in model ({', '.join(models.names())}) or a URDF file"
+    demo = commands.add_parser("demo", help="the lecture's time-scaling example end to end: figures and report.md")
+    demo.add_argument("--out", default="demo", help="output folder (default demo)")
+    demo.add_argument("--nodes", type=int, default=81, help="nodes of the optimal-control transcription (default 81)")
+    demo.add_argument("--energy-duration", type=float, metavar="T",
+                      help="duration of the minimum-energy motion [s] (default: the scaled cubic's)")
+    helps = {"torques": "torques and gravity along a rest-to-rest cubic or quintic",
+             "scale": "the minimal uniform time scaling of a rest-to-rest motion under torque limits",
+             "optimize": "the minimum-time or minimum-energy rest-to-rest motion under torque limits (IPOPT)"}
+    parsers = {}
+    for name, text in helps.items():
+        cmd = parsers[name] = commands.add_parser(name, help=text)
+        cmd.add_argument("robot", help=robot_help)
+        cmd.add_argument("--q0", metavar="Q1,Q2,...", help="start configuration (default: home; planar_2r: the lecture's)")
+        cmd.add_argument("--q1", metavar="Q1,Q2,...", help="goal configuration (needed but for planar_2r)")
+        cmd.add_argument("--duration", type=float, help="duration T [s] (default 1; planar_2r: the lecture's 0.5)")
+        cmd.add_argument("--profile", choices=MOTION_PROFILES, default="cubic", help="rest-to-rest profile (default cubic)")
+        cmd.add_argument("--tau-max", metavar="T1,T2,...",
+                         help="torque limits (default: the effort limits; planar_2r: the lecture's 20,10)")
+        cmd.add_argument("--samples", type=int, default=501, help="samples along the motion (default 501)")
+        cmd.add_argument("--root", help="URDF link where the chain starts")
+        cmd.add_argument("--tip", help="URDF link where the chain ends")
+        cmd.add_argument("--lock", default="", metavar="J1,J2", help="URDF joints welded at q = 0")
+    parsers["torques"].add_argument("--out", metavar="torques.csv", help="write t, q, qd, qdd, tau, g as CSV")
+    parsers["torques"].add_argument("--plot", metavar="torques.png", help="plot tau and g (needs matplotlib)")
+    parsers["scale"].add_argument("--tau-min", metavar="T1,T2,...",
+                                  help="lower torque limits, e.g. --tau-min=-5,-3 (default -tau_max)")
+    optimize = parsers["optimize"]
+    optimize.add_argument("--objective", choices=("time", "energy"), default="time",
+                          help="minimum time, or minimum energy in --duration (default time)")
+    optimize.add_argument("--nodes", type=int, default=41, help="nodes of the transcription (default 41)")
+    optimize.add_argument("--out", metavar="motion.csv", help="write t, q, qd, qdd, tau as CSV")
+    optimize.add_argument("--plot", metavar="motion.png", help="plot the torques (needs matplotlib)")
+
+
+MOTION_COMMANDS = {"demo": demo_main, "torques": torques_main, "scale": scale_main, "optimize": optimize_main}
+
+
 # ---- entry point ----
 def _parser():
     parser = argparse.ArgumentParser(prog="robodyn", description="Dynamics of robot manipulators.")
@@ -276,6 +513,7 @@ def _parser():
     show.add_argument("--no-bounds", action="store_true", help="skip the bounds on the dynamic terms")
     commands.add_parser("bench", add_help=False, help="run robodyn_bench (arguments are passed through)")
     _add_simulate_parser(commands)
+    _add_motion_parsers(commands)
     return parser
 
 
@@ -287,6 +525,8 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     if args.command == "simulate":
         return simulate_main(args)
+    if args.command in MOTION_COMMANDS:
+        return MOTION_COMMANDS[args.command](args)
     try:
         locked = [j for j in args.lock.split(",") if j]
         robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=locked)
