@@ -62,10 +62,13 @@ const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, con
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]);
     const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
-    Vector6d vJ = Vector6d::Zero();
-    vJ[k] = qd[i];
-    data.v[i] = p < 0 ? vJ : Vector6d(X.apply(data.v[p]) + vJ);
-    data.c_bias[i] = cross_motion(data.v[i], vJ);
+    Vector6d& v = data.v[i];
+    if (p < 0)
+      v.setZero();
+    else
+      v = X.apply(data.v[p]);
+    data.c_bias[i] = detail::cross_joint(v, k, qd[i]);  // v x vJ, since vJ x vJ = 0
+    v[k] += qd[i];
     const Inertia& I = model.I[i];
     data.IA[i] = I.matrix();
     data.pA[i] = cross_force(data.v[i], I * data.v[i]);

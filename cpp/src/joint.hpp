@@ -13,6 +13,20 @@ namespace robodyn::detail {
 /// index 2) or e_z linear (prismatic, index 5).
 inline int axis_index(JointType type) { return type == JointType::Revolute ? 2 : 5; }
 
+/// v x (S qd), S = e_k: the velocity-product term of a joint moving at qd about (revolute,
+/// k = 2) or along (prismatic, k = 5) its local z axis.
+inline Vector6d cross_joint(const Vector6d& v, int k, double qd) {
+  const int j = k == 2 ? 0 : 3;  // revolute: [w x e_z; vo x e_z], prismatic: [0; w x e_z]
+  Vector6d out = Vector6d::Zero();
+  out[j] = qd * v[1];
+  out[j + 1] = -qd * v[0];
+  if (k == 2) {
+    out[3] = qd * v[4];
+    out[4] = -qd * v[3];
+  }
+  return out;
+}
+
 /// ^i X_parent(i) at joint position qi: the tree placement followed by the joint motion
 /// about (or along) the local z axis.
 inline Transform joint_transform(const Model& model, int i, double qi) {

@@ -27,9 +27,7 @@ void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bo
       a = X.apply(data.a[p]);
     }
     if (qd) {
-      Vector6d vJ = Vector6d::Zero();
-      vJ[k] = qd[i];
-      a += cross_motion(v, vJ);  // v_parent x vJ, since vJ x vJ = 0
+      a += detail::cross_joint(v, k, qd[i]);  // v_parent x vJ, since vJ x vJ = 0
       v[k] += qd[i];
     }
     if (qdd) a[k] += qdd[i];
@@ -42,6 +40,33 @@ void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bo
     tau[i] = data.f[i][detail::axis_index(model.joint_type[i])];
     const int p = model.parent[i];
     if (p >= 0) data.f[p] += data.X_up[i].apply_transpose(data.f[i]);
+  }
+}
+
+// The tree's gravity torques into `g`: Newton-Euler with v = 0 and qdd = 0, where every body
+// accelerates at a_i = [0; -g] (in its own axes), so the force that joint i carries is the
+// gravity wrench of its subtree, [h x a_i; m a_i], from the subtree's mass m and first moment h.
+void tree_gravity(const Model& model, Data& data, const double* q, VectorXd& g) {
+  const int n = model.nbodies();
+  // forward pass: the base's -g in each body's axes; each subtree starts with its own body
+  for (int i = 0; i < n; ++i) {
+    const int p = model.parent[i];
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    data.a[i].head<3>().setZero();
+    data.a[i].tail<3>() = X.E * (p < 0 ? Vector3d(-model.gravity) : Vector3d(data.a[p].tail<3>()));
+    data.Ic[i].m = model.I[i].m;
+    data.Ic[i].h = model.I[i].h;
+  }
+  // backward pass: joint torques; (m, h) of the subtree handed to the parent, h_p += E^T h + m r
+  for (int i = n - 1; i >= 0; --i) {
+    const Vector3d a = data.a[i].tail<3>();
+    const Inertia& C = data.Ic[i];
+    g[i] = model.joint_type[i] == JointType::Revolute ? C.h.x() * a.y() - C.h.y() * a.x() : C.m * a.z();
+    const int p = model.parent[i];
+    if (p < 0) continue;
+    const Transform& X = data.X_up[i];
+    data.Ic[p].m += C.m;
+    data.Ic[p].h.noalias() += X.E.transpose() * C.h + C.m * X.r;
   }
 }
 
@@ -72,7 +97,13 @@ const VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, co
 
 const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVectorRef& q) {
   detail::check_size(model, q, "q");
-  rigid_forces(model, data, q, nullptr, nullptr, true, data.g);
+  const detail::TreeState s = detail::to_tree(model, data, q, nullptr, nullptr);
+  if (!model.has_coordinate_map()) {
+    tree_gravity(model, data, s.q, data.g);
+    return data.g;
+  }
+  tree_gravity(model, data, s.q, data.tau_tree);
+  data.g.noalias() = model.T.transpose() * data.tau_tree;
   return data.g;
 }
 
