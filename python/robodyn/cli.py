@@ -410,12 +410,13 @@ def optimize_main(args):
     try:
         robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=[j for j in args.lock.split(",") if j])
         q0, q1, duration, tau_max = motion_task(args, robot)
+        qd_max = None if args.qd_max is None else _values(args.qd_max, "--qd-max", robot.dof)
         if args.objective == "time":
             if tau_max is None:
                 raise UsageError("minimum time needs torque limits: give --tau-max")
-            result = optimal.minimum_time(robot, q0, q1, tau_max, nodes=args.nodes)
+            result = optimal.minimum_time(robot, q0, q1, tau_max, qd_max=qd_max, nodes=args.nodes)
         else:
-            result = optimal.minimum_energy(robot, q0, q1, duration, tau_max=tau_max, nodes=args.nodes)
+            result = optimal.minimum_energy(robot, q0, q1, duration, tau_max=tau_max, qd_max=qd_max, nodes=args.nodes)
     except (UsageError, ValueError, ImportError) as error:
         print(f"robodyn optimize: {error}", file=sys.stderr)
         return 2
@@ -494,6 +495,7 @@ def _add_motion_parsers(commands):
     optimize.add_argument("--objective", choices=("time", "energy"), default="time",
                           help="minimum time, or minimum energy in --duration (default time)")
     optimize.add_argument("--nodes", type=int, default=41, help="nodes of the transcription (default 41)")
+    optimize.add_argument("--qd-max", metavar="V1,V2,...", help="joint speed limits (default: the velocity limits)")
     optimize.add_argument("--out", metavar="motion.csv", help="write t, q, qd, qdd, tau as CSV")
     optimize.add_argument("--plot", metavar="motion.png", help="plot the torques (needs matplotlib)")
 

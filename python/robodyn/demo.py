@@ -87,14 +87,21 @@ def _violations(motion: Motion, tau_max: np.ndarray) -> list:
 
 
 # ---- figures ----
-def _pyplot() -> Any:
+def _figure(rows: int, columns: int, size: tuple) -> tuple:
+    """A matplotlib Figure and its axes (rows, columns), drawn by the Agg canvas: no pyplot, so
+    the caller's backend and figures are left alone."""
     try:
-        import matplotlib
+        from matplotlib.figure import Figure
     except ImportError:
-        raise ImportError("robodyn demo needs matplotlib: pip install 'robodyn[plot]'") from None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
+        raise ImportError("the figures need matplotlib: pip install 'robodyn[plot]'") from None
+    figure = Figure(figsize=size)
+    return figure, figure.subplots(rows, columns, squeeze=False, sharex=rows > 1)
+
+
+def _save(figure: Any, title: str, path: Path) -> None:
+    figure.suptitle(title)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
 
 
 def _limits(ax: Any, t: np.ndarray, limit: float) -> None:
@@ -104,9 +111,8 @@ def _limits(ax: Any, t: np.ndarray, limit: float) -> None:
 
 def plot_motion(motion: Motion, path: Path) -> None:
     """q, qd, qdd of every joint against time, a column per joint (the lecture's first figure)."""
-    plt = _pyplot()
     N = motion.q.shape[1]
-    fig, axes = plt.subplots(3, N, figsize=(4.5 * N, 7), sharex=True, squeeze=False)
+    fig, axes = _figure(3, N, (4.5 * N, 7))
     for i in range(N):
         for row, (values, label) in enumerate(((motion.q, "q [rad]"), (motion.qd, "qd [rad/s]"),
                                                (motion.qdd, "qdd [rad/s^2]"))):
@@ -114,17 +120,13 @@ def plot_motion(motion: Motion, path: Path) -> None:
             axes[row, i].set_ylabel(f"{label[:label.index(' ')]}{i + 1} {label[label.index(' ') + 1:]}")
             axes[row, i].grid(True, lw=0.3)
         axes[-1, i].set_xlabel("t [s]")
-    fig.suptitle(f"{motion.name}: positions, velocities, accelerations")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, f"{motion.name}: positions, velocities, accelerations", path)
 
 
 def plot_torques(motions: list, tau_max: np.ndarray, path: Path, title: str, gravity: bool = True) -> None:
     """tau_i (and g_i) of one or more motions against time, with the limits, a column per joint."""
-    plt = _pyplot()
     N = tau_max.size
-    fig, axes = plt.subplots(1, N, figsize=(4.5 * N, 3.6), squeeze=False)
+    fig, axes = _figure(1, N, (4.5 * N, 3.6))
     for i in range(N):
         ax = axes[0, i]
         for motion, style in zip(motions, ("-", "--", ":", "-.")):
@@ -136,19 +138,15 @@ def plot_torques(motions: list, tau_max: np.ndarray, path: Path, title: str, gra
         ax.set_ylabel(f"joint {i + 1} [N m]")
         ax.grid(True, lw=0.3)
         ax.legend(fontsize="x-small")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, title, path)
 
 
 def plot_scaling(original: Motion, scaled: Motion, k: float, tau_max: np.ndarray, path: Path) -> None:
     """The original and the scaled torques over normalized time t / T = t_s / (k T): the dynamic
     part shrinks by 1/k^2 towards g, which both motions share."""
-    plt = _pyplot()
     N = tau_max.size
     s = original.t / original.duration
-    fig, axes = plt.subplots(1, N, figsize=(4.5 * N, 3.6), squeeze=False)
+    fig, axes = _figure(1, N, (4.5 * N, 3.6))
     for i in range(N):
         ax = axes[0, i]
         ax.plot(s, original.tau[:, i], label=f"tau{i + 1}, T = {num(original.duration)} s")
@@ -159,10 +157,7 @@ def plot_scaling(original: Motion, scaled: Motion, k: float, tau_max: np.ndarray
         ax.set_ylabel(f"joint {i + 1} [N m]")
         ax.grid(True, lw=0.3)
         ax.legend(fontsize="x-small")
-    fig.suptitle("uniform time scaling: (tau - g) / k^2 + g; gravity does not scale")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, "uniform time scaling: (tau - g) / k^2 + g; gravity does not scale", path)
 
 
 # ---- the steps ----

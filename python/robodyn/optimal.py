@@ -39,6 +39,7 @@ from .robot import Robot
 __all__ = ["OptimalMotion", "energy", "minimum_energy", "minimum_time"]
 
 _GAUSS_S, _GAUSS_W = np.polynomial.legendre.leggauss(4)  # exact to degree 7 on each interval
+_RESOLUTION = 0.01  # torque excess between the samples, relative to the narrowest limit range, that warns
 
 
 @dataclass(frozen=True)
@@ -88,7 +89,7 @@ class _Transcription:
     Interval k is the cubic of (p_k, v_k, a+_k, a-_k); the path constraints join it to node k+1
     (its end value must be p_k+1, v_k+1), and the torque is sampled at _FRACTIONS of it."""
 
-    def __init__(self, robot: Robot, q_start: np.ndarray, q_goal: np.ndarray, K: int,
+    def __init__(self, robot: Robot, q_start: np.ndarray, q_goal: np.ndarray, K: int, qd_max: np.ndarray,
                  continuous: bool = False) -> None:
         self.robot, self.K, self.N = robot, K, robot.dof
         N, S = self.N, _FRACTIONS.size
@@ -106,6 +107,7 @@ class _Transcription:
         self.interval = np.repeat(np.arange(K), S)
         self.s = (self.interval + np.tile(_FRACTIONS, K)) / K
         self.A_path = self._path_matrix(continuous)
+        self.A_speed = self._speed_matrix(qd_max)
         self.tau_rows, self.tau_cols = self._torque_pattern()
         self._cache_x: Optional[np.ndarray] = None
 
@@ -130,6 +132,30 @@ class _Transcription:
                 vals.append(np.full(index.size, value))
             row += (K - 1) * N
         return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(row, self.n))
+
+    def _speed_matrix(self, qd_max: np.ndarray) -> sp.csr_matrix:
+        """A x <= 0 for |qd| <= qd_max at every sample: +-q' - qd_max T <= 0 (q' = qd T is linear
+        in x), for the joints with a finite qd_max."""
+        J, rows, cols, vals = self.interval.size, [], [], []
+        joints = np.flatnonzero(np.isfinite(qd_max))
+        row = 0
+        for sign in (1.0, -1.0):
+            for i in joints:
+                r = row + np.arange(J)
+                for b in range(4):
+                    rows.append(r)
+                    cols.append(self.blocks[self.interval, b, i])
+                    vals.append(sign * self.cv[:, b])
+                rows.append(r)
+                cols.append(np.full(J, self.i_T))
+                vals.append(np.full(J, -qd_max[i]))
+                row += J
+        if not rows:
+            return sp.csr_matrix((0, self.n))
+        A = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(row, self.n))
+        A.sum_duplicates()
+        A.eliminate_zeros()  # the stencil's zero coefficients
+        return A.tocsr()
 
     def _torque_pattern(self) -> tuple:
         """Rows and columns of d tau / dx: torque (j, i) depends on its interval's variables and T."""
@@ -165,20 +191,25 @@ class _Transcription:
         tau, values = self.evaluate(x)
         return sp.csr_matrix((values, (self.tau_rows, self.tau_cols)), shape=(tau.size, self.n))
 
-    def constraints(self, limited: bool) -> tuple:
-        """g(x) = [A_path x; tau(x) if limited], the pattern (rows, cols) of its Jacobian and a
-        function returning the Jacobian's entries there."""
-        path = self.A_path.tocoo()
-        rows = np.concatenate([path.row] + ([path.shape[0] + self.tau_rows] if limited else []))
-        cols = np.concatenate([path.col] + ([self.tau_cols] if limited else []))
+    def constraints(self, upper: np.ndarray, lower: np.ndarray) -> tuple:
+        """g(x) = [A_path x = 0; A_speed x <= 0; lower <= tau(x) <= upper (when any is finite)], its
+        bounds (lbg, ubg), the pattern (rows, cols) of its Jacobian and a function returning the
+        Jacobian's entries there."""
+        limited = bool(np.any(np.isfinite(upper)) or np.any(np.isfinite(lower)))
+        linear = sp.vstack([self.A_path, self.A_speed]).tocoo()
+        rows = np.concatenate([linear.row] + ([linear.shape[0] + self.tau_rows] if limited else []))
+        cols = np.concatenate([linear.col] + ([self.tau_cols] if limited else []))
+        J, m_path, m_speed = self.interval.size, self.A_path.shape[0], self.A_speed.shape[0]
+        lbg = np.concatenate([np.zeros(m_path), np.full(m_speed, -np.inf)] + ([np.tile(lower, J)] if limited else []))
+        ubg = np.concatenate([np.zeros(m_path + m_speed)] + ([np.tile(upper, J)] if limited else []))
 
         def g(x: np.ndarray) -> np.ndarray:
-            return np.concatenate([self.A_path @ x] + ([self.evaluate(x)[0].ravel()] if limited else []))
+            return np.concatenate([linear @ x] + ([self.evaluate(x)[0].ravel()] if limited else []))
 
         def jac(x: np.ndarray) -> np.ndarray:
-            return np.concatenate([path.data] + ([self.evaluate(x)[1]] if limited else []))
+            return np.concatenate([linear.data] + ([self.evaluate(x)[1]] if limited else []))
 
-        return g, jac, rows.astype(np.int64), cols.astype(np.int64)
+        return g, jac, rows.astype(np.int64), cols.astype(np.int64), lbg, ubg
 
     def energy(self, x: np.ndarray, R: np.ndarray) -> tuple:
         """int tau^T R tau dt by Simpson's rule on each interval, and its gradient in x."""
@@ -212,9 +243,11 @@ class _Transcription:
         a, b = np.triu_indices(4 * N)  # row by row, as in energy_hessian_pattern
         return H[:, a, b].ravel()
 
-    def bounds(self, T_bounds: tuple) -> tuple:
-        """Variable bounds: the rest-to-rest boundary conditions and the duration's range."""
+    def bounds(self, T_bounds: tuple, q_lower: np.ndarray, q_upper: np.ndarray) -> tuple:
+        """Variable bounds: the joint limits at the nodes, the rest-to-rest boundary conditions and
+        the duration's range."""
         lb, ub = np.full(self.n, -np.inf), np.full(self.n, np.inf)
+        lb[self.i_p], ub[self.i_p] = q_lower, q_upper
         for index, value in ((self.i_p[0], self.q_start), (self.i_p[-1], self.q_goal),
                              (self.i_v[0], 0.0), (self.i_v[-1], 0.0)):
             lb[index], ub[index] = value, value
@@ -421,7 +454,20 @@ def _check_rest(robot: Robot, q: np.ndarray, name: str, upper: np.ndarray, lower
                          f"'{robot.joint_names[i]}', outside [{lower[i]:.6g}, {upper[i]:.6g}]")
 
 
-def _inputs(robot: Robot, q_start: Any, q_goal: Any, nodes: int, upper: np.ndarray, lower: np.ndarray) -> tuple:
+def _joint_limits(robot: Robot, qd_max: Any) -> tuple:
+    """(q_lower, q_upper, qd_max), (N,) each: the robot's position limits and qd_max (default: its
+    velocity limits), inf where there is none."""
+    limits = robot.limits
+    speed = limits.velocity if qd_max is None else np.asarray(qd_max, dtype=float)
+    speed = np.full(robot.dof, float(speed)) if speed.ndim == 0 else speed
+    if speed.shape != (robot.dof,) or np.any(np.isnan(speed)) or np.any(speed <= 0.0):
+        raise ValueError(f"qd_max must be a number or ({robot.dof},) of values > 0, got {qd_max}")
+    return limits.lower, limits.upper, speed
+
+
+def _inputs(robot: Robot, q_start: Any, q_goal: Any, nodes: int, upper: np.ndarray, lower: np.ndarray,
+            qd_max: Any) -> tuple:
+    """(q0, q1, nodes, (q_lower, q_upper, qd_max)), checked."""
     if not isinstance(robot, Robot):
         raise ValueError(f"robot must be a robodyn.Robot, got {type(robot).__name__}")
     q0 = _trajectory._configuration(q_start, "q_start", robot.dof)
@@ -430,9 +476,15 @@ def _inputs(robot: Robot, q_start: Any, q_goal: Any, nodes: int, upper: np.ndarr
         raise ValueError("q_start and q_goal are equal: there is no motion to optimize")
     if int(nodes) != nodes or nodes < 2:
         raise ValueError(f"nodes must be an integer >= 2, got {nodes}")
-    _check_rest(robot, q0, "q_start", upper, lower)
-    _check_rest(robot, q1, "q_goal", upper, lower)
-    return q0, q1, int(nodes)
+    joints = _joint_limits(robot, qd_max)
+    for name, q in (("q_start", q0), ("q_goal", q1)):
+        outside = np.flatnonzero((q < joints[0]) | (q > joints[1]))
+        if outside.size:
+            i = outside[0]
+            raise ValueError(f"{name} = {q} is outside the limits of joint '{robot.joint_names[i]}', "
+                             f"[{joints[0][i]:.6g}, {joints[1][i]:.6g}]")
+        _check_rest(robot, q, name, upper, lower)
+    return q0, q1, int(nodes), joints
 
 
 def _warm_start(initial: Any, q0: np.ndarray, q1: np.ndarray) -> _trajectory.Trajectory:
@@ -452,6 +504,11 @@ def _result(tr: _Transcription, x: np.ndarray, stats: dict, objective: float, up
     excess = np.maximum(tau_dense - upper, lower - tau_dense).max(initial=0.0)
     stats = dict(stats, objective=float(objective), max_torque_violation=float(max(excess, 0.0)),
                  nodes=tr.K + 1, variables=tr.n)
+    span = np.min(np.where(np.isfinite(upper - lower), upper - lower, np.inf))
+    if stats["max_torque_violation"] > _RESOLUTION * span:
+        warnings.warn(f"the mesh does not resolve the motion: between the samples the torque exceeds the limits "
+                      f"by {stats['max_torque_violation']:.3g}; give more nodes or bound the joint velocities "
+                      f"(qd_max)", RuntimeWarning, stacklevel=3)
     return OptimalMotion(float(x[tr.i_T]), t, q, qd, qdd, tau, E, traj, stats)
 
 
@@ -466,32 +523,36 @@ def _failed(stats: dict, what: str) -> None:
 
 # ---- the public functions ----
 def minimum_time(robot: Robot, q_start: Any, q_goal: Any, tau_max: Any, tau_min: Optional[Any] = None,
-                 nodes: int = 41, initial: Optional[_trajectory.Trajectory] = None, tol: float = 1e-8,
-                 max_iter: int = 3000, verbose: bool = False) -> OptimalMotion:
+                 qd_max: Optional[Any] = None, nodes: int = 41, initial: Optional[_trajectory.Trajectory] = None,
+                 tol: float = 1e-8, max_iter: int = 3000, verbose: bool = False) -> OptimalMotion:
     """The fastest motion from rest at q_start to rest at q_goal with tau_min <= tau <= tau_max
     (numbers or (N,); tau_min defaults to -tau_max), for the robot as configured (inertia, rotors,
-    friction: Coulomb friction should be smoothed, set_friction(smoothing=...), for the solver).
+    friction: Coulomb friction should be smoothed, set_friction(smoothing=...), for the solver),
+    within its joint limits (robot.limits: positions at the nodes, |qd| <= qd_max at the samples;
+    qd_max defaults to the velocity limits, inf where unknown).
 
     nodes: K + 1 nodes of the transcription (the torque is constrained at 3K samples); tol,
     max_iter, verbose: IPOPT's; initial: a trajectory from q_start to q_goal to start from
     (default: the cubic, uniformly scaled to the limits by rd.time_scaling). The torque may jump
     at the nodes; the Hessian is a limited-memory SR1 approximation. ValueError on
     infeasible bounds (gravity at either end beyond the limits, or IPOPT finds none); a
-    RuntimeWarning when IPOPT stops without converging.
+    RuntimeWarning when IPOPT stops without converging, or when the mesh does not resolve the
+    motion (the torque between the samples beyond the limits).
     """
     upper, lower = _limits(robot, tau_max, tau_min)
     if not (np.all(np.isfinite(upper)) and np.all(np.isfinite(lower))):
         raise ValueError(f"minimum_time needs finite torque limits, got tau_max {upper}, tau_min {lower}")
-    q0, q1, nodes = _inputs(robot, q_start, q_goal, nodes, upper, lower)
-    tr = _Transcription(robot, q0, q1, nodes - 1)
+    q0, q1, nodes, (q_lower, q_upper, speed) = _inputs(robot, q_start, q_goal, nodes, upper, lower, qd_max)
+    tr = _Transcription(robot, q0, q1, nodes - 1, speed)
     # warm start: the unit-time cubic scaled by the smallest k that meets the limits at the samples
     if initial is None:
         x0 = tr.initial(_trajectory.cubic(q0, q1, 1.0), 1.0)
         tau0, _ = tr.evaluate(x0)
         try:
-            T0 = max(time_scaling.minimum_factor(tau0, robot.gravity_torque(tr.samples(x0)[0]), upper, lower), 1e-3)
+            T0 = time_scaling.minimum_factor(tau0, robot.gravity_torque(tr.samples(x0)[0]), upper, lower)
         except ValueError:
             T0 = 1.0  # gravity along the cubic's path breaks a limit: the optimal path must swing around
+        T0 = max(T0, np.max(np.abs(tr.samples(x0)[1]) / speed), 1e-3)  # and within the velocity limits
     else:
         T0 = _warm_start(initial, q0, q1).duration
     x0 = tr.initial(_trajectory.cubic(q0, q1, 1.0) if initial is None else initial, T0)
@@ -501,10 +562,8 @@ def minimum_time(robot: Robot, q_start: Any, q_goal: Any, tau_max: Any, tau_min:
         grad[tr.i_T] = 1.0 / T0
         return x[tr.i_T] / T0, grad
 
-    g, jac, rows, cols = tr.constraints(limited=True)
-    problem = _Problem(f, g, jac, rows, cols, np.concatenate([np.zeros(tr.A_path.shape[0]), np.tile(lower, tr.interval.size)]),
-                       np.concatenate([np.zeros(tr.A_path.shape[0]), np.tile(upper, tr.interval.size)]),
-                       *tr.bounds((1e-3 * T0, 1e3 * T0)))
+    g, jac, rows, cols, lbg, ubg = tr.constraints(upper, lower)
+    problem = _Problem(f, g, jac, rows, cols, lbg, ubg, *tr.bounds((1e-3 * T0, 1e3 * T0), q_lower, q_upper))
     x, stats = _solve_ipopt(problem, x0, tol, max_iter, verbose)
     _failed(stats, "minimum-time motion")
     return _result(tr, x, stats, x[tr.i_T], upper, lower)
@@ -524,40 +583,45 @@ def _weight(R: Any, n: int, definite: bool = True) -> np.ndarray:
 
 
 def minimum_energy(robot: Robot, q_start: Any, q_goal: Any, duration: float, tau_max: Optional[Any] = None,
-                   R: Optional[Any] = None, tau_min: Optional[Any] = None, nodes: int = 41,
-                   initial: Optional[_trajectory.Trajectory] = None, tol: float = 1e-8, max_iter: int = 3000,
-                   verbose: bool = False) -> OptimalMotion:
+                   R: Optional[Any] = None, tau_min: Optional[Any] = None, qd_max: Optional[Any] = None,
+                   nodes: int = 41, initial: Optional[_trajectory.Trajectory] = None, tol: float = 1e-8,
+                   max_iter: int = 3000, verbose: bool = False) -> OptimalMotion:
     """The motion from rest at q_start to rest at q_goal in `duration` seconds that minimizes
     E = int tau^T R tau dt (R: SPD (N, N), (N,) diagonal or a number; default the identity),
-    optionally under tau_min <= tau <= tau_max. The acceleration is continuous; the Hessian is
-    the Gauss-Newton matrix of the energy (exact first derivatives, the curvature of tau left
-    out; if that stalls, limited-memory SR1 goes on). initial: a trajectory from q_start to q_goal
-    whose path is the warm start (default: the cubic). Other arguments as in minimum_time; ValueError
-    on infeasible bounds (e.g. a duration below the minimum time). The result's energy is the
-    unweighted int tau^T tau dt, the weighted objective is solver_stats["objective"]. The problem
-    is non-convex under gravity (swinging motions): the result is a local minimum."""
+    optionally under tau_min <= tau <= tau_max, within the joint limits as in minimum_time. The
+    acceleration is continuous; the Hessian is the Gauss-Newton matrix of the energy (exact first
+    derivatives, the curvature of tau left out; if that stalls, limited-memory SR1 goes on).
+    initial: a trajectory from q_start to q_goal whose path is the warm start (default: the
+    cubic). Other arguments as in minimum_time; ValueError on infeasible bounds (e.g. a duration
+    below the minimum time). The result's energy is the unweighted int tau^T tau dt along the
+    motion, the weighted objective (at the samples) is solver_stats["objective"]. The problem is
+    non-convex under gravity (swinging motions): the result is a local minimum. Light distal
+    links (a wrist) make fast motions cheap: without velocity limits the optimizer may exploit
+    the samples (a RuntimeWarning says so), then give qd_max or more nodes."""
     T = _trajectory._positive(duration, "duration")
     upper, lower = _limits(robot, tau_max, tau_min)
     W = _weight(R, robot.dof)
-    q0, q1, nodes = _inputs(robot, q_start, q_goal, nodes, upper, lower)
-    tr = _Transcription(robot, q0, q1, nodes - 1, continuous=True)
+    q0, q1, nodes, (q_lower, q_upper, speed) = _inputs(robot, q_start, q_goal, nodes, upper, lower, qd_max)
+    tr = _Transcription(robot, q0, q1, nodes - 1, speed, continuous=True)
     x0 = tr.initial(_trajectory.cubic(q0, q1, T) if initial is None else _warm_start(initial, q0, q1), T)
     E0 = max(tr.energy(x0, W)[0], 1e-12)
-    limited = bool(np.any(np.isfinite(upper)) or np.any(np.isfinite(lower)))
 
     def f(x: np.ndarray) -> tuple:
         E, grad = tr.energy(x, W)
         return E / E0, grad / E0
 
-    g, jac, rows, cols = tr.constraints(limited)
-    m_tau = tr.interval.size * tr.N if limited else 0
-    problem = _Problem(f, g, jac, rows, cols,
-                       np.concatenate([np.zeros(tr.A_path.shape[0]), np.tile(lower, tr.interval.size)[:m_tau]]),
-                       np.concatenate([np.zeros(tr.A_path.shape[0]), np.tile(upper, tr.interval.size)[:m_tau]]),
-                       *tr.bounds((T, T)), lambda x: tr.energy_hessian(x, W) / E0, *tr.energy_hessian_pattern())
+    g, jac, rows, cols, lbg, ubg = tr.constraints(upper, lower)
+    problem = _Problem(f, g, jac, rows, cols, lbg, ubg, *tr.bounds((T, T), q_lower, q_upper),
+                       lambda x: tr.energy_hessian(x, W) / E0, *tr.energy_hessian_pattern())
     x, stats = _solve(problem, x0, tol, max_iter, verbose)
     _failed(stats, f"motion of duration {T:g} s")
-    return _result(tr, x, stats, E0 * f(x)[0], upper, lower)
+    result = _result(tr, x, stats, E0 * f(x)[0], upper, lower)
+    dense = _dense_energy(robot, result.trajectory, W)[0]  # at 4 Gauss points per interval
+    if abs(dense - result.solver_stats["objective"]) > _RESOLUTION * max(dense, 1e-12):
+        warnings.warn(f"the mesh does not resolve the motion: its energy is {dense:.6g} along the trajectory but "
+                      f"{result.solver_stats['objective']:.6g} at the samples; give more nodes or bound the joint "
+                      f"velocities (qd_max)", RuntimeWarning, stacklevel=2)
+    return result
 
 
 # ---- energy of any trajectory ----

@@ -62,6 +62,29 @@ def test_rotor_minimum_time_is_bang_bang(motor):
     np.testing.assert_allclose(result.tau[decelerating, 0], -TAU_1, rtol=1e-6)
 
 
+def test_rotor_minimum_time_under_a_speed_limit():
+    # bang-coast-bang: accelerate for t_a = v J / tau, cruise at v, brake: T = dq / v + v J / tau;
+    # v = sqrt(dq tau / (3 J)) makes t_a = T / 4, a node of the 41-node mesh
+    v = np.sqrt(DQ * TAU_1 / (3 * J))
+    result = optimal.minimum_time(rotor(), [0.0], [DQ], TAU_1, qd_max=v)
+    assert result.duration == pytest.approx(DQ / v + v * J / TAU_1, rel=1e-6)
+    assert np.abs(result.qd).max() <= v * (1 + 1e-7)
+    cruising = (result.t > result.duration / 4 + 1e-9) & (result.t < 3 * result.duration / 4 - 1e-9)
+    np.testing.assert_allclose(result.qd[cruising, 0], v, rtol=1e-6)
+
+
+def test_joint_limits_bound_the_motion(planar_2r, fastest):
+    # the minimum-time motion reaches 14 rad/s; a speed limit slows it down
+    limited = optimal.minimum_time(planar_2r, Q0, Q1, TAU_MAX, qd_max=8.0)
+    assert np.abs(limited.qd).max() <= 8.0 * (1 + 1e-7) < np.abs(fastest.qd).max()
+    assert limited.duration > fastest.duration
+    with pytest.raises(ValueError, match="qd_max must be"):
+        optimal.minimum_time(planar_2r, Q0, Q1, TAU_MAX, qd_max=[1.0, 0.0])
+    puma = rd.models.puma560()  # joint 5 turns within +-100 degrees
+    with pytest.raises(ValueError, match="q_goal = .* is outside the limits of joint"):
+        optimal.minimum_energy(puma, np.zeros(6), [0, 0, 0, 0, 2.0, 0], 1.0)
+
+
 def rotor_energy_closed_form(T):
     """E of the minimum-energy rest-to-rest move of the rotor under |tau| <= TAU_1 in T."""
     if T >= np.sqrt(6 * J * DQ / TAU_1):
@@ -165,9 +188,9 @@ def test_transcription_jacobian_against_central_differences(continuous):
     robot = rd.models.planar_2r()
     robot.set_motors(rotor_inertia=[2e-4, 1e-4], gear_ratio=[50, 40])
     robot.set_friction(viscous=[0.3, 0.2])
-    tr = optimal._Transcription(robot, Q0, Q1, 4, continuous=continuous)
+    tr = optimal._Transcription(robot, Q0, Q1, 4, np.array([3.0, np.inf]), continuous=continuous)
     x = tr.initial(rd.trajectory.cubic(Q0, Q1, 0.7), 0.7) + 0.05 * np.random.default_rng(1).standard_normal(tr.n)
-    g, jac, rows, cols = tr.constraints(limited=True)
+    g, jac, rows, cols, _, _ = tr.constraints(TAU_MAX, -TAU_MAX)
     analytic = np.zeros((g(x).size, tr.n))
     analytic[rows, cols] = jac(x)
     R = np.array([[2.0, 0.3], [0.3, 1.0]])
