@@ -15,7 +15,7 @@ def relative_error(a, b):
 
 
 def robots():
-    """The lecture's 2R, the same with motors (B_m scales like M), the PUMA 560 and a random 6R."""
+    """The lecture's 2R, the same with motors (B_m scales like M), and the PUMA 560."""
     motors = rd.models.planar_2r()
     motors.set_motors(rotor_inertia=[2e-4, 1e-4], gear_ratio=[100, 80])
     return [rd.models.planar_2r(), motors, rd.models.puma560()]
