@@ -12,8 +12,12 @@ pybind11_add_module(_core
   bind_analysis.cpp
   bind_simulation.cpp
   bind_task_space.cpp
+  bind_parallel.cpp
+  bind_serialization.cpp
 )
-target_link_libraries(_core PRIVATE robodyn::robodyn)
+# batches run in std::threads (for_each_sample in bindings.hpp)
+find_package(Threads REQUIRED)
+target_link_libraries(_core PRIVATE robodyn::robodyn Threads::Threads)
 target_compile_definitions(_core PRIVATE ROBODYN_VERSION=${PROJECT_VERSION})
 target_compile_options(_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 # found at run time relative to the extension: robodyn/lib and the cmeel packages' libraries

@@ -18,8 +18,16 @@ namespace robodyn::python {
 namespace py = pybind11;
 using Eigen::Index;
 
-/// Any array-like input as float64, C-contiguous: borrowed when it already is, copied otherwise.
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+/// Any array-like input as float64, C-contiguous: the NumPy array itself when it already is one
+/// (checked by its type, dtype and flags, nothing converted or allocated), a converted copy
+/// otherwise (type_caster<Array> below).
+class Array : public py::array_t<double, py::array::c_style | py::array::forcecast> {
+ public:
+  using Base = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  using Base::Base;
+  Array() : Base(py::handle(), py::object::borrowed_t{}) {}  // empty until loaded (array_t() would allocate)
+  Array(Base a) : Base(std::move(a)) {}
+};
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Vector = Eigen::Map<const Eigen::VectorXd>;
 using Samples = Eigen::Map<const RowMatrix>;
@@ -33,8 +41,8 @@ inline std::string shape_string(const Index* shape, std::size_t ndim) {
 }
 
 /// Throws ValueError naming `name` unless `x` has shape `expected` (a negative extent matches
-/// any) and finite entries. Allocates nothing unless it throws.
-inline void check_array(const Array& x, const char* name, std::initializer_list<Index> expected) {
+/// any). Allocates nothing unless it throws.
+inline void check_shape(const Array& x, const char* name, std::initializer_list<Index> expected) {
   const Index* shape = x.shape();
   const std::size_t ndim = static_cast<std::size_t>(x.ndim());
   bool match = ndim == expected.size();
@@ -42,6 +50,14 @@ inline void check_array(const Array& x, const char* name, std::initializer_list<
   if (!match)
     throw std::invalid_argument(std::string(name) + " has shape " + shape_string(shape, ndim) + ", expected " +
                                 shape_string(expected.begin(), expected.size()));
+}
+
+/// Throws ValueError naming `name` unless `x` has shape `expected` (a negative extent matches
+/// any) and finite entries. Allocates nothing unless it throws.
+inline void check_array(const Array& x, const char* name, std::initializer_list<Index> expected) {
+  check_shape(x, name, expected);
+  const Index* shape = x.shape();
+  const std::size_t ndim = static_cast<std::size_t>(x.ndim());
   const double* p = x.data();
   for (Index k = 0; k < x.size(); ++k)
     if (!std::isfinite(p[k])) {
@@ -92,10 +108,25 @@ inline Eigen::Matrix4d homogeneous(const Placement& P) {
   return H;
 }
 
-/// A new C-contiguous float64 array of the given shape.
-inline py::array_t<double> new_array(const std::vector<Index>& shape) {
-  return py::array_t<double>(std::vector<py::ssize_t>(shape.begin(), shape.end()));
+/// A new C-contiguous float64 array of the given shape: one NumPy call, no shape or stride vectors.
+inline py::array_t<double> new_array(const Index* shape, std::size_t ndim) {
+  constexpr std::size_t max_ndim = 32;  // NumPy's limit is 32 (1.x) or 64 (2.x)
+  if (ndim > max_ndim) throw std::invalid_argument("new_array: more than 32 dimensions");
+  Py_intptr_t dims[max_ndim];
+  for (std::size_t k = 0; k < ndim; ++k) dims[k] = static_cast<Py_intptr_t>(shape[k]);
+  const auto& api = py::detail::npy_api::get();
+  PyObject* descr = api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_);  // stolen below
+  PyObject* out = api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, static_cast<int>(ndim), dims, nullptr,
+                                            nullptr, 0, nullptr);
+  if (!out) throw py::error_already_set();
+  return py::reinterpret_steal<py::array_t<double>>(out);
 }
+
+inline py::array_t<double> new_array(std::initializer_list<Index> shape) {
+  return new_array(shape.begin(), shape.size());
+}
+
+inline py::array_t<double> new_array(const std::vector<Index>& shape) { return new_array(shape.data(), shape.size()); }
 
 /// A copy of an Eigen vector or matrix as a NumPy array ((n,) for a column vector).
 template <typename Derived>
@@ -106,3 +137,30 @@ py::array_t<double> to_array(const Eigen::MatrixBase<Derived>& x, bool vector = 
 }
 
 }  // namespace robodyn::python
+
+namespace pybind11::detail {
+
+/// Array arguments: a float64 C-contiguous NumPy array is borrowed as it is (the fast path of
+/// single calls); anything else is converted by NumPy.
+template <>
+class type_caster<robodyn::python::Array> {
+ public:
+  bool load(handle src, bool convert) {
+    using robodyn::python::Array;
+    if (Array::check_(src)) {
+      value = reinterpret_borrow<Array>(src);
+      return true;
+    }
+    if (!convert) return false;
+    value = Array::ensure(src);
+    return static_cast<bool>(value);
+  }
+
+  static handle cast(const handle& src, return_value_policy /* policy */, handle /* parent */) {
+    return src.inc_ref();
+  }
+
+  PYBIND11_TYPE_CASTER(robodyn::python::Array, handle_type_name<robodyn::python::Array::Base>::name);
+};
+
+}  // namespace pybind11::detail

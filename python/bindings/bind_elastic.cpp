@@ -70,14 +70,6 @@ void bind_builders_and_parameters(py::module_& m) {
       .def(py::init<const Model&>(), "model"_a);
 }
 
-// Runs sample(data, t) for t = 0..T-1 in one fresh workspace, with the GIL released
-template <typename Sample>
-void for_each_elastic_sample(const Model& model, Index T, const Sample& sample) {
-  py::gil_scoped_release release;
-  ElasticData data(model);
-  for (Index t = 0; t < T; ++t) sample(data, t);
-}
-
 void bind_evaluation(py::module_& m) {
   const char* dynamics_doc =
       "State derivative xdot = [qd, thetad, qdd, thetadd] (4N) of an elastic-joint model at x (4N) under motor "
@@ -100,7 +92,7 @@ void bind_evaluation(py::module_& m) {
         const Samples X = batch_arg(x, "x", 4 * N), U = batch_arg(tau, "tau", N, X.rows());
         py::array_t<double> out = new_array({X.rows(), 4 * N});
         OutRows y(out.mutable_data(), X.rows(), 4 * N);
-        for_each_elastic_sample(model, X.rows(), [&](ElasticData& data, Index t) {
+        for_each_sample<ElasticData>(model, X.rows(), [&](ElasticData& data, Index t) {
           y.row(t) = elastic_dynamics(model, data, elastic, X.row(t).transpose(), U.row(t).transpose());
         });
         return out;
@@ -119,7 +111,7 @@ void bind_evaluation(py::module_& m) {
         const Samples X = batch_arg(x, "x", 4 * joint_count(model, elastic));
         py::array_t<double> out = new_array({X.rows()});
         double* E = out.mutable_data();
-        for_each_elastic_sample(model, X.rows(), [&](ElasticData& data, Index t) {
+        for_each_sample<ElasticData>(model, X.rows(), [&](ElasticData& data, Index t) {
           E[t] = elastic_energy(model, data, elastic, X.row(t).transpose());
         });
         return out;

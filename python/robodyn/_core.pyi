@@ -10,7 +10,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BodyInertia', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'simulate_elastic', 'simulate_rigid', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
+__all__: list[str] = ['BodyInertia', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'set_batch_threads', 'set_num_threads', 'simulate_elastic', 'simulate_rigid', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
 class JointType(enum.Enum):
     """
     Joint type: Revolute or Prismatic.
@@ -107,10 +107,14 @@ class Model:
     Kinematic tree of bodies, each moved by one revolute or prismatic joint.
     Placements are 4x4 homogeneous transforms; frames are named; the N coordinates q map to the tree joints (coordinate map), motors and friction act on q.
     """
+    def __getstate__(self) -> dict:
+        ...
     def __init__(self, base: str = 'base') -> None:
         """
         An empty tree whose fixed base frame is `base`.
         """
+    def __setstate__(self, arg0: dict) -> None:
+        ...
     def add_body(self, name: str, parent: str, joint_name: str, type: JointType, axis: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], origin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], inertia: BodyInertia, limits: JointLimits, body_origin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> int:
         """
         Adds a body moved by joint `joint_name` about `axis` (joint frame); `origin` places the joint frame in frame `parent`, `body_origin` the body frame in the moving joint frame. Returns the body index.
@@ -285,7 +289,11 @@ class ElasticJoints:
     """
     Joint springs K (N,) > 0 and transmission dampers D (N,) >= 0.
     """
+    def __getstate__(self) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        ...
     def __init__(self, stiffness: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], damping: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @property
     def damping(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -428,6 +436,10 @@ def friction_torque_batch(model: Model, qd: typing.Annotated[numpy.typing.ArrayL
     """
     Friction torque tau_f(qd) per coordinate (zero without friction; LuGre in its steady state). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def get_num_threads() -> int:
+    """
+    The default number of threads of batch calls (set_num_threads).
+    """
 def gravity_torque(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Gravity torque g(q).
@@ -531,6 +543,14 @@ def rnea(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, n
 def rnea_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Inverse dynamics tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) (RNEA), the whole model: motors and friction when configured, LuGre friction in its steady state. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def set_batch_threads(n: typing.SupportsInt | typing.SupportsIndex | None) -> int | None:
+    """
+    Sets the number of threads of the batches this (Python) thread starts, overriding the default; None restores the default. Returns the previous setting (robodyn.threads(n) is the context manager).
+    """
+def set_num_threads(n: typing.SupportsInt | typing.SupportsIndex) -> None:
+    """
+    Sets the default number of threads of every batch (*_batch) call: the T samples are split into n contiguous chunks, one thread and workspace each, with results identical to one thread. Default 1.
     """
 def simulate_elastic(model: Model, elastic: ElasticJoints, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t_eval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], control: typing.Any, method: str, dt: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex, atol: typing.SupportsFloat | typing.SupportsIndex, max_step: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, effort: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, progress: collections.abc.Callable | None = None) -> tuple:
     """

@@ -172,6 +172,10 @@ class ElasticJointRobot:
     def __repr__(self) -> str:
         return f"ElasticJointRobot(model={self.kind!r}, dof={self.dof}, rigid={self.rigid.name!r})"
 
+    def __getstate__(self) -> dict:
+        """What pickle keeps: the models and the springs, not the workspace (rebuilt on first use)."""
+        return {**self.__dict__, "_data": None}
+
     # ---- evaluation: x (4N,) or a batch (T, 4N) evaluated in one C++ call ----
 
     def _workspace(self) -> _core.ElasticData:

@@ -16,6 +16,7 @@ from typing import Any, Callable, NamedTuple, Optional, Sequence
 import numpy as np
 
 from . import _core
+from . import parallel as _parallel
 from . import task_space as _task_space
 
 _JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic}
@@ -24,6 +25,7 @@ _LIMIT_DEFAULTS = {"lower": -np.inf, "upper": np.inf, "velocity": np.inf, "effor
 _DH_KEYS = {"a", "alpha", "d", "theta", "type", "mass", "com", "inertia", "limits"}
 _FRICTION_KINDS = {"static": _core.FrictionKind.Static, "lugre": _core.FrictionKind.LuGre}
 _FORWARD_METHODS = ("auto", "aba", "cholesky")
+_ndarray = np.ndarray
 
 
 class Limits(NamedTuple):
@@ -128,6 +130,9 @@ class Robot:
     Build it empty and add bodies, or load it with from_urdf / from_dh. N = dof is the number of
     joint coordinates; q, qd, qdd, tau are (N,) for one sample or (T, N) for a batch. Batches may
     run in several threads at once; adding bodies while another thread evaluates is not allowed.
+    Every method that takes a batch takes `threads`: the C++ threads of that batch (None: the
+    default of robodyn.set_num_threads, see robodyn.parallel); the results do not depend on it.
+    Robots pickle (the model travels, the workspace is rebuilt), for multiprocessing or Dask.
     """
 
     def __init__(self, gravity: Sequence[float] = (0.0, 0.0, -9.81), base: str = "base") -> None:
@@ -286,6 +291,11 @@ class Robot:
 
     def __repr__(self) -> str:
         return f"Robot(name={self.name!r}, dof={self.dof}, end_effector={self.end_effector!r})"
+
+    def __getstate__(self) -> dict:
+        """What pickle keeps: the model (robodyn._core.Model pickles every field), not the
+        workspace, which is rebuilt on first use."""
+        return {**self.__dict__, "_data": None}
 
     # ---- per-joint inputs ----
 
@@ -506,70 +516,101 @@ class Robot:
         kinds = {kind: name for name, kind in _FRICTION_KINDS.items()}
         return Friction(model=[kinds[f.kind] for f in joints], **values)
 
-    def friction_torque(self, qd: Any) -> np.ndarray:
+    def friction_torque(self, qd: Any, threads: Optional[int] = None) -> np.ndarray:
         """tau_f(qd) (N,) or (T, N): the friction torque of every joint at velocity qd (zero without
         friction; LuGre joints in their steady state g(v) sgn(v) + F_V v)."""
-        return self._evaluate(_core.friction_torque, _core.friction_torque_batch, qd)
+        return self._evaluate(_core.friction_torque, _core.friction_torque_batch, qd, threads=threads)
 
-    def lugre_state_derivative(self, qd: Any, z: Any) -> np.ndarray:
+    def lugre_state_derivative(self, qd: Any, z: Any, threads: Optional[int] = None) -> np.ndarray:
         """dz/dt = v - sigma0 |v| z / g(v) of the LuGre states z at velocity qd: (N,) or (T, N)
         (zero at joints with static friction, whose z is ignored)."""
-        return self._evaluate(_core.lugre_state_derivative, _core.lugre_state_derivative_batch, qd, z)
+        return self._evaluate(_core.lugre_state_derivative, _core.lugre_state_derivative_batch, qd, z, threads=threads)
 
-    def lugre_friction(self, qd: Any, z: Any) -> np.ndarray:
+    def lugre_friction(self, qd: Any, z: Any, threads: Optional[int] = None) -> np.ndarray:
         """The friction torque with LuGre states z: sigma0 z + sigma1 dz/dt + sigma2 v at LuGre joints,
         the static friction elsewhere: (N,) or (T, N)."""
-        return self._evaluate(_core.lugre_friction, _core.lugre_friction_batch, qd, z)
+        return self._evaluate(_core.lugre_friction, _core.lugre_friction_batch, qd, z, threads=threads)
 
     # ---- evaluation ----
 
-    def _evaluate(self, single: Callable, batch: Callable, q: Any, *args: Any) -> Any:
-        """single(model, data, q, ...) for q of shape (N,), batch(model, q, ...) for (T, N)."""
-        if np.ndim(q) == 2:
-            return batch(self._model, q, *args)
-        return single(self._model, self._workspace(), q, *args)
+    def _evaluate(self, single: Callable, batch: Callable, q: Any, *args: Any, threads: Optional[int] = None) -> Any:
+        """single(model, data, q, ...) for q of shape (N,), batch(model, q, ...) for (T, N) in
+        `threads` threads (None: the default of robodyn.parallel)."""
+        if self._single(q):
+            return single(self._model, self._data, q, *args)
+        return self._batch(batch, threads, q, *args)
+
+    # inverse_dynamics, mass_matrix and the other most used methods spell _evaluate out with _single
+    # and _batch: CPython calls a function taking *args without its fast path, which costs some
+    # 100 ns, a tenth of a single inverse_dynamics call.
+
+    def _single(self, q: Any) -> bool:
+        """True for one sample q (N,), False for a batch (T, N); builds the workspace of single calls."""
+        # a NumPy array's ndim is an attribute; np.ndim costs 150 ns
+        if (q.ndim if type(q) is _ndarray else np.ndim(q)) == 2:
+            return False
+        if self._data is None:
+            self._workspace()
+        return True
+
+    def _batch(self, batch: Callable, threads: Optional[int], *inputs: Any) -> Any:
+        """batch(model, *inputs) in `threads` threads (None: the default of robodyn.parallel)."""
+        if threads is None:
+            return batch(self._model, *inputs)
+        with _parallel.threads(threads):
+            return batch(self._model, *inputs)
 
     def _frame_id(self, frame: Optional[str]) -> int:
         return self._model.end_effector if frame is None else self._model.frame_id(frame)
 
-    def inverse_dynamics(self, q: Any, qd: Any, qdd: Any) -> np.ndarray:
+    def inverse_dynamics(self, q: Any, qd: Any, qdd: Any, threads: Optional[int] = None) -> np.ndarray:
         """tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) by RNEA: (N,) or (T, N).
 
         Motors and friction count when configured; LuGre friction in its steady state.
         """
-        return self._evaluate(_core.rnea, _core.rnea_batch, q, qd, qdd)
+        if self._single(q):
+            return _core.rnea(self._model, self._data, q, qd, qdd)
+        return self._batch(_core.rnea_batch, threads, q, qd, qdd)
 
-    def mass_matrix(self, q: Any) -> np.ndarray:
+    def mass_matrix(self, q: Any, threads: Optional[int] = None) -> np.ndarray:
         """The symmetric positive definite inertia matrix M(q) + B_m by CRBA: (N, N) or (T, N, N)."""
-        return self._evaluate(_core.crba, _core.crba_batch, q)
+        if self._single(q):
+            return _core.crba(self._model, self._data, q)
+        return self._batch(_core.crba_batch, threads, q)
 
-    def gravity_torque(self, q: Any) -> np.ndarray:
+    def gravity_torque(self, q: Any, threads: Optional[int] = None) -> np.ndarray:
         """g(q) = (dU/dq)^T: (N,) or (T, N)."""
-        return self._evaluate(_core.gravity_torque, _core.gravity_torque_batch, q)
+        if self._single(q):
+            return _core.gravity_torque(self._model, self._data, q)
+        return self._batch(_core.gravity_torque_batch, threads, q)
 
-    def coriolis(self, q: Any, qd: Any) -> np.ndarray:
+    def coriolis(self, q: Any, qd: Any, threads: Optional[int] = None) -> np.ndarray:
         """The Coriolis and centrifugal vector c(q, qd) = S(q, qd) qd: (N,) or (T, N)."""
-        return self._evaluate(_core.coriolis, _core.coriolis_batch, q, qd)
+        if self._single(q):
+            return _core.coriolis(self._model, self._data, q, qd)
+        return self._batch(_core.coriolis_batch, threads, q, qd)
 
-    def nonlinear_effects(self, q: Any, qd: Any) -> np.ndarray:
+    def nonlinear_effects(self, q: Any, qd: Any, threads: Optional[int] = None) -> np.ndarray:
         """c(q, qd) + g(q): (N,) or (T, N)."""
-        return self._evaluate(_core.nonlinear_effects, _core.nonlinear_effects_batch, q, qd)
+        if self._single(q):
+            return _core.nonlinear_effects(self._model, self._data, q, qd)
+        return self._batch(_core.nonlinear_effects_batch, threads, q, qd)
 
-    def coriolis_matrix(self, q: Any, qd: Any) -> np.ndarray:
+    def coriolis_matrix(self, q: Any, qd: Any, threads: Optional[int] = None) -> np.ndarray:
         """The Coriolis matrix S(q, qd) of the Christoffel symbols: (N, N) or (T, N, N).
 
         c(q, qd) = S qd and Mdot - 2 S is skew-symmetric; computed by a recursion in O(N^2).
         """
-        return self._evaluate(_core.coriolis_matrix, _core.coriolis_matrix_batch, q, qd)
+        return self._evaluate(_core.coriolis_matrix, _core.coriolis_matrix_batch, q, qd, threads=threads)
 
-    def mass_matrix_derivative(self, q: Any, qd: Any) -> np.ndarray:
+    def mass_matrix_derivative(self, q: Any, qd: Any, threads: Optional[int] = None) -> np.ndarray:
         """dM/dt along qd, Mdot = S + S^T: (N, N) or (T, N, N)."""
-        return self._evaluate(_core.mass_matrix_derivative, _core.mass_matrix_derivative_batch, q, qd)
+        return self._evaluate(_core.mass_matrix_derivative, _core.mass_matrix_derivative_batch, q, qd, threads=threads)
 
-    def regressor(self, q: Any, qd: Any, qdd: Any) -> np.ndarray:
+    def regressor(self, q: Any, qd: Any, qdd: Any, threads: Optional[int] = None) -> np.ndarray:
         """Y(q, qd, qdd) with the rigid-body inverse dynamics = Y @ inertial_parameters():
         (N, 10 nbodies) or (T, N, 10 nbodies). Motor inertia B_m and friction are not part of it."""
-        return self._evaluate(_core.regressor, _core.regressor_batch, q, qd, qdd)
+        return self._evaluate(_core.regressor, _core.regressor_batch, q, qd, qdd, threads=threads)
 
     def inertial_parameters(self) -> np.ndarray:
         """The 10 standard inertial parameters of each body, (10 nbodies,): body i at 10 i is
@@ -577,7 +618,8 @@ class Robot:
         or DH frame), the inertia about that frame's origin, merged fixed links included."""
         return _core.inertial_parameters(self._model)
 
-    def forward_dynamics(self, q: Any, qd: Any, tau: Any, method: str = "auto") -> np.ndarray:
+    def forward_dynamics(self, q: Any, qd: Any, tau: Any, method: str = "auto",
+                         threads: Optional[int] = None) -> np.ndarray:
         """qdd = (M(q) + B_m)^-1 (tau - c(q, qd) - g(q) - tau_f(qd)): (N,) or (T, N).
 
         method: "aba" (articulated-body algorithm, O(N); a tree with a diagonal B_m only),
@@ -587,10 +629,15 @@ class Robot:
         if method not in _FORWARD_METHODS:
             raise ValueError(f"forward_dynamics method {method!r} is not one of {list(_FORWARD_METHODS)}")
         if method == "aba" or (method == "auto" and self._model.is_tree):
-            return self._evaluate(_core.aba, _core.aba_batch, q, qd, tau)
-        return self._evaluate(_core.forward_dynamics, _core.forward_dynamics_batch, q, qd, tau)
+            single, batch = _core.aba, _core.aba_batch
+        else:
+            single, batch = _core.forward_dynamics, _core.forward_dynamics_batch
+        if self._single(q):
+            return single(self._model, self._data, q, qd, tau)
+        return self._batch(batch, threads, q, qd, tau)
 
-    def forward_dynamics_stiction(self, q: Any, qd: Any, tau: Any, velocity_threshold: float = 1e-4) -> StictionResult:
+    def forward_dynamics_stiction(self, q: Any, qd: Any, tau: Any, velocity_threshold: float = 1e-4,
+                                  threads: Optional[int] = None) -> StictionResult:
         """Forward dynamics with Karnopp-type stiction: StictionResult(qdd, friction, stuck), (N,)
         each or (T, N) for a batch.
 
@@ -603,44 +650,52 @@ class Robot:
         iteration on a strictly convex problem, whose solution is unique), not joint by joint.
         A simulation integrating qdd keeps the small velocities of stuck joints unless it zeroes them.
         """
-        if np.ndim(q) == 2:
-            result = _core.forward_dynamics_stiction_batch(self._model, q, qd, tau, velocity_threshold)
-        else:
-            result = _core.forward_dynamics_stiction(self._model, self._workspace(), q, qd, tau, velocity_threshold)
+        result = self._evaluate(_core.forward_dynamics_stiction, _core.forward_dynamics_stiction_batch, q, qd, tau,
+                                velocity_threshold, threads=threads)
         return StictionResult(*result)
 
-    def kinetic_energy(self, q: Any, qd: Any) -> Any:
+    def kinetic_energy(self, q: Any, qd: Any, threads: Optional[int] = None) -> Any:
         """T = 1/2 qd^T M(q) qd: a float or (T,)."""
-        return self._evaluate(_core.kinetic_energy, _core.kinetic_energy_batch, q, qd)
+        if self._single(q):
+            return _core.kinetic_energy(self._model, self._data, q, qd)
+        return self._batch(_core.kinetic_energy_batch, threads, q, qd)
 
-    def potential_energy(self, q: Any) -> Any:
+    def potential_energy(self, q: Any, threads: Optional[int] = None) -> Any:
         """U(q) = -sum_i m_i g^T p_ci, zero at the base origin: a float or (T,)."""
-        return self._evaluate(_core.potential_energy, _core.potential_energy_batch, q)
+        if self._single(q):
+            return _core.potential_energy(self._model, self._data, q)
+        return self._batch(_core.potential_energy_batch, threads, q)
 
-    def jacobian(self, q: Any, frame: Optional[str] = None) -> np.ndarray:
+    def jacobian(self, q: Any, frame: Optional[str] = None, threads: Optional[int] = None) -> np.ndarray:
         """J(q), (6, N) or (T, 6, N): [v; omega] = J(q) qd for the origin of `frame` (default: the
         end effector), rows [linear; angular], in base coordinates."""
-        return self._evaluate(_core.jacobian, _core.jacobian_batch, q, self._frame_id(frame))
+        if self._single(q):
+            return _core.jacobian(self._model, self._data, q, self._frame_id(frame))
+        return self._batch(_core.jacobian_batch, threads, q, self._frame_id(frame))
 
-    def frame_placement(self, q: Any, frame: Optional[str] = None) -> np.ndarray:
+    def frame_placement(self, q: Any, frame: Optional[str] = None, threads: Optional[int] = None) -> np.ndarray:
         """The 4x4 homogeneous transform of `frame` (default: the end effector) in the base frame:
         (4, 4) or (T, 4, 4)."""
-        return self._evaluate(_core.frame_placement, _core.frame_placement_batch, q, self._frame_id(frame))
+        return self._evaluate(_core.frame_placement, _core.frame_placement_batch, q, self._frame_id(frame),
+                              threads=threads)
 
     # ---- task space and coordinate changes (MATH.md §4; robodyn.task_space) ----
 
-    def jdot_qd(self, q: Any, qd: Any, frame: Optional[str] = None) -> np.ndarray:
+    def jdot_qd(self, q: Any, qd: Any, frame: Optional[str] = None, threads: Optional[int] = None) -> np.ndarray:
         """Jdot(q, qd) qd, (6,) or (T, 6): the classical acceleration [a; alpha] of the origin of
         `frame` (default: the end effector) at qdd = 0, base coordinates, rows [linear; angular],
         so that [a; alpha] = J qdd + Jdot qd with J = jacobian(q, frame)."""
-        return self._evaluate(_core.jdot_qd, _core.jdot_qd_batch, q, qd, self._frame_id(frame))
+        return self._evaluate(_core.jdot_qd, _core.jdot_qd_batch, q, qd, self._frame_id(frame), threads=threads)
 
-    def jacobian_derivative(self, q: Any, qd: Any, frame: Optional[str] = None) -> np.ndarray:
+    def jacobian_derivative(self, q: Any, qd: Any, frame: Optional[str] = None,
+                            threads: Optional[int] = None) -> np.ndarray:
         """Jdot(q, qd), (6, N) or (T, 6, N): the time derivative of jacobian(q, frame) along qd."""
-        return self._evaluate(_core.jacobian_derivative, _core.jacobian_derivative_batch, q, qd, self._frame_id(frame))
+        return self._evaluate(_core.jacobian_derivative, _core.jacobian_derivative_batch, q, qd, self._frame_id(frame),
+                              threads=threads)
 
     def task_space(self, q: Any, qd: Any, frame: Optional[str] = None, rows: Any = None, damping: float = 0.0,
-                   max_condition: float = _task_space.MAX_CONDITION) -> _task_space.TaskSpace:
+                   max_condition: float = _task_space.MAX_CONDITION,
+                   threads: Optional[int] = None) -> _task_space.TaskSpace:
         """Task-space dynamics of the origin of `frame` (default: the end effector): a TaskSpace with
         .jacobian .jdot_qd .inertia (Lambda) .mu .p .jbar .nullspace .condition, for (N,) or (T, N).
 
@@ -649,7 +704,8 @@ class Robot:
         lambda^2 I)^-1; with damping 0 a condition number of J M^-1 J^T above max_condition raises
         ValueError. See robodyn.task_space.task_space.
         """
-        return _task_space.task_space(self, q, qd, frame, rows, damping, max_condition)
+        with _parallel.threads(threads):
+            return _task_space.task_space(self, q, qd, frame, rows, damping, max_condition)
 
     def coordinate_change(self, f: Callable, q: Any, qd: Any, jdot: Optional[Callable] = None,
                           max_condition: float = _task_space.MAX_CONDITION) -> _task_space.CoordinateChange:
