@@ -1,6 +1,7 @@
 """Simulation speed: rd.simulate (RK4 in C++, PD + gravity compensation in C++) against
 scipy's solve_ivp driving pinocchio.aba from Python, on Panda (fingers locked) for the same
-accuracy, and rd.simulate's RK4 steps per second on the elastic PUMA 560.
+accuracy, and rd.simulate's RK4 steps per second on the elastic PUMA 560. Times are the
+fastest of 5 runs.
 
 Accuracy is the largest error of x(t_final) against a reference solution of the same model
 (rd.simulate rk45 at rtol 1e-12; solve_ivp DOP853 at rtol 1e-13 with pinocchio); solve_ivp
@@ -33,10 +34,14 @@ def panda_urdf():
     raise SystemExit("example-robot-data's Panda URDF is not installed")
 
 
-def timed(f):
-    start = time.perf_counter()
-    value = f()
-    return value, time.perf_counter() - start
+def timed(f, repeat=5):
+    """(f(), the fastest of `repeat` wall times): the least disturbed run on a shared machine."""
+    seconds = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        value = f()
+        seconds.append(time.perf_counter() - start)
+    return value, min(seconds)
 
 
 def panda(t_final):

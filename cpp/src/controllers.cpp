@@ -69,11 +69,18 @@ const VectorXd& OpenLoop::torque(double t, const ConstVectorRef&) {
 PD::PD(const MatrixXd& Kp, const MatrixXd& Kd, const VectorXd& q_ref)
     : Kp_(Kp), Kd_(Kd), q_ref_(q_ref), error_(q_ref.size()), tau_(q_ref.size()) {
   check_gains(Kp, Kd, q_ref.size());
+  diagonal_ = Kp.isDiagonal(0.0) && Kd.isDiagonal(0.0);
+  kp_ = Kp.diagonal();
+  kd_ = Kd.diagonal();
 }
 
 const VectorXd& PD::torque(double, const ConstVectorRef& x) {
   const Eigen::Index N = q_ref_.size();
   error_ = q_ref_ - x.head(N);
+  if (diagonal_) {  // joint by joint, the common case
+    tau_ = kp_.cwiseProduct(error_) - kd_.cwiseProduct(x.segment(N, N));
+    return tau_;
+  }
   tau_.noalias() = Kp_ * error_;
   tau_.noalias() -= Kd_ * x.segment(N, N);
   return tau_;

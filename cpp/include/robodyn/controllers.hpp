@@ -53,6 +53,10 @@ class PD : public Controller {
  protected:
   MatrixXd Kp_, Kd_;
   VectorXd q_ref_, error_, tau_;
+
+ private:
+  bool diagonal_;
+  VectorXd kp_, kd_;  // the diagonals, used when both gains are diagonal
 };
 
 /// PD + gravity compensation: tau = Kp (q_ref - q) - Kd qd + g(q). With Kp, Kd positive
