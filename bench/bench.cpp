@@ -15,7 +15,8 @@ const char* kUsage =
     "usage: robodyn_bench [--json] [--reps N] [--pool N] [--seed S] [--chains N1,N2,...] [--panda PANDA.urdf]\n"
     "                     [[--root LINK] [--tip LINK] [--lock J1,J2] [--frame F] NAME=PATH.urdf]...\n"
     "Prints the median ns/call of rnea, gravity_torque, nonlinear_effects, crba, aba, forward_dynamics\n"
-    "(CRBA + Cholesky), jacobian and kinetic_energy for each robot. Robot options apply to the next\n"
+    "(CRBA + Cholesky), jacobian, kinetic_energy, rk4_step, rnea_derivatives and forward_dynamics_derivatives\n"
+    "for each robot. Robot options apply to the next\n"
     "NAME=PATH only; --panda P is short for --lock panda_finger_joint1,panda_finger_joint2 panda=P.\n"
     "Without robots, runs random chains of --chains joints (default 2,7,15,30,60).\n";
 
@@ -90,6 +91,15 @@ std::vector<bench::Result> run(const std::string& robot, const robodyn::Model& m
     x << p.q[k], p.qd[k];
     rk4.step(data, x, p.tau[k], 1e-3);
     return (x);
+  });
+  // dtau/dq, dtau/dqd; dqdd/dq, dqdd/dqd (and M^-1, not fingerprinted: Pinocchio fills its upper triangle)
+  measure("rnea_derivatives", [&](int k) {
+    const auto d = robodyn::rnea_derivatives(model, data, p.q[k], p.qd[k], p.qdd[k]);
+    return bench::derivatives(d.dtau_dq, d.dtau_dqd);
+  });
+  measure("forward_dynamics_derivatives", [&](int k) {
+    const auto d = robodyn::forward_dynamics_derivatives(model, data, p.q[k], p.qd[k], p.tau[k]);
+    return bench::derivatives(d.dqdd_dq, d.dqdd_dqd);
   });
   return out;
 }

@@ -29,7 +29,7 @@ sys.path.insert(0, str(BENCH))
 from random_chain import random_urdf  # noqa: E402
 
 ALGORITHMS = ["rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "forward_dynamics", "jacobian",
-              "kinetic_energy", "rk4_step"]
+              "kinetic_energy", "rk4_step", "rnea_derivatives", "forward_dynamics_derivatives"]
 PANDA_LOCKED = ["panda_finger_joint1", "panda_finger_joint2"]
 CHAINS = [2, 7, 15, 30, 60]
 # foundation target: these algorithms on these robots within TARGET_RATIO of Pinocchio
@@ -177,10 +177,10 @@ def compare_cpp(robodyn_exe, pinocchio_exe, robots, reps, rounds, seed):
 
 
 def print_cpp(rows):
-    print(f"\n{'robot':<9}{'dof':>4}  {'algorithm':<18}{'robodyn ns':>11}{'Pinocchio ns':>14}{'ratio':>8}")
+    print(f"\n{'robot':<9}{'dof':>4}  {'algorithm':<29}{'robodyn ns':>11}{'Pinocchio ns':>14}{'ratio':>8}")
     for r in rows:
         flag = "" if r["same_result"] else "  results differ!"
-        print(f"{r['robot']:<9}{r['dof']:>4}  {r['algorithm']:<18}{r['robodyn_ns']:>11.1f}{r['pinocchio_ns']:>14.1f}"
+        print(f"{r['robot']:<9}{r['dof']:>4}  {r['algorithm']:<29}{r['robodyn_ns']:>11.1f}{r['pinocchio_ns']:>14.1f}"
               f"{r['ratio']:>8.2f}{flag}")
 
 

@@ -20,7 +20,7 @@ namespace bench {
 /// The algorithms, in report order.
 inline const std::vector<std::string> kAlgorithms = {
     "rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "forward_dynamics", "jacobian", "kinetic_energy",
-    "rk4_step"};
+    "rk4_step", "rnea_derivatives", "forward_dynamics_derivatives"};
 
 /// One robot of the command line: NAME=PATH.urdf and the options given before it.
 struct RobotSpec {
@@ -196,6 +196,21 @@ inline double fingerprint(const Eigen::MatrixXd& M) {
   return s;
 }
 
+/// Two matrices of a derivatives algorithm, counted in full (they are not symmetric), in any storage order.
+struct Derivatives {
+  const double* first;
+  const double* second;
+  Eigen::Index size;
+};
+template <class Matrix>
+Derivatives derivatives(const Matrix& first, const Matrix& second) {
+  return {first.data(), second.data(), first.size()};
+}
+inline double fingerprint(const Derivatives& d) {
+  using Entries = Eigen::Map<const Eigen::VectorXd>;
+  return Entries(d.first, d.size).cwiseAbs().sum() + Entries(d.second, d.size).cwiseAbs().sum();
+}
+
 struct Result {
   std::string robot;
   int dof = 0;
@@ -217,9 +232,9 @@ Result measure(const std::string& robot, int dof, const std::string& algorithm, 
 inline void print_table(const std::vector<Result>& results, const Options& o, const char* library) {
   std::printf("%s: median ns/call (%d samples, pool of %d inputs, seed %llu)\n", library, o.reps, o.pool,
               static_cast<unsigned long long>(o.seed));
-  std::printf("%-12s %4s  %-18s %12s %12s\n", "robot", "dof", "algorithm", "median ns", "min ns");
+  std::printf("%-12s %4s  %-28s %12s %12s\n", "robot", "dof", "algorithm", "median ns", "min ns");
   for (const Result& r : results)
-    std::printf("%-12s %4d  %-18s %12.1f %12.1f\n", r.robot.c_str(), r.dof, r.algorithm.c_str(), r.timing.median_ns,
+    std::printf("%-12s %4d  %-28s %12.1f %12.1f\n", r.robot.c_str(), r.dof, r.algorithm.c_str(), r.timing.median_ns,
                 r.timing.min_ns);
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/cholesky.hpp>
 #include <pinocchio/algorithm/crba.hpp>
@@ -14,6 +15,7 @@
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/parsers/urdf.hpp>
 
@@ -118,6 +120,15 @@ std::vector<bench::Result> run(const std::string& robot, const Model& model, pin
     f(x_stage, k4);
     x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     return (x);
+  });
+  // dtau/dq, dtau/dv (it also fills tau and the upper triangle of M); ddq/dq, ddq/dv (and M^-1)
+  measure("rnea_derivatives", [&](int k) {
+    pinocchio::computeRNEADerivatives(model, data, Ref(p.q[k]), Ref(p.qd[k]), Ref(p.qdd[k]));
+    return bench::derivatives(data.dtau_dq, data.dtau_dv);
+  });
+  measure("forward_dynamics_derivatives", [&](int k) {
+    pinocchio::computeABADerivatives(model, data, Ref(p.q[k]), Ref(p.qd[k]), Ref(p.tau[k]));
+    return bench::derivatives(data.ddq_dq, data.ddq_dv);
   });
   return out;
 }

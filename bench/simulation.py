@@ -1,6 +1,7 @@
-"""Simulation speed: rd.simulate (RK4 in C++, PD + gravity compensation in C++) against
-scipy's solve_ivp driving pinocchio.aba from Python, on Panda (fingers locked) for the same
-accuracy, and rd.simulate's RK4 steps per second on the elastic PUMA 560. Times are the
+"""Simulation speed: rd.simulate (RK4 and Dormand-Prince in C++, the controller in C++) against
+scipy's solve_ivp driving pinocchio.aba from Python, on Panda (fingers locked) rigid under PD +
+gravity compensation and with elastic joints under elastic-joint PD, for the same accuracy; and
+rd.simulate's RK4 steps per second on the elastic PUMA 560. Times are the
 fastest of 5 runs.
 
 Accuracy is the largest error of x(t_final) against a reference solution of the same model
@@ -44,6 +45,61 @@ def timed(f, repeat=5):
     return value, min(seconds)
 
 
+def pinocchio_panda(urdf):
+    full = pin.buildModelFromUrdf(str(urdf))
+    model = pin.buildReducedModel(full, [full.getJointId(j) for j in FINGERS], pin.neutral(full))
+    return model, model.createData()
+
+
+def scipy_run(f, x0, t_final, rtol, reference):
+    sol, seconds = timed(lambda: solve_ivp(f, (0.0, t_final), x0, method="RK45", rtol=rtol, atol=rtol * 1e-2,
+                                           t_eval=[t_final]))
+    return sol, seconds, np.abs(sol.y[:, -1] - reference).max()
+
+
+def rk4_error_at(simulate, h, t_final, reference):
+    """The RK4 error at x(t_final) with steps of h, infinite when the state diverges."""
+    try:
+        return np.abs(simulate("rk4", dt=h, t_eval=[t_final]).x[-1] - reference).max()
+    except ValueError:
+        return np.inf
+
+
+def side_by_side(title, simulate, f, x0, t_final, dt):
+    """rd.simulate (`simulate(method, **options)`) against solve_ivp RK45 on f (numpy in, numpy
+    out) for the same accuracy, twice: (1) RK4 at dt, solve_ivp at the loosest rtol that is as
+    accurate, rk45 at that rtol; (2) solve_ivp at rtol 1e-6, RK4 at the largest step (dt times
+    2^k) that is as accurate, rk45 at rtol 1e-6."""
+    reference = simulate("rk45", rtol=1e-12, atol=1e-12, t_eval=[t_final]).x[-1]
+    # pinocchio's model may differ slightly (URDF joint friction): its own reference solution
+    scipy_reference = solve_ivp(f, (0.0, t_final), x0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+    print(title)
+
+    def report(rk4, rk4_seconds, h, sol, scipy_seconds, scipy_error, rtol):
+        rk4_error = np.abs(rk4.x[-1] - reference).max()
+        adaptive, rk45_seconds = timed(lambda: simulate("rk45", rtol=rtol, atol=rtol * 1e-2, t_eval=[t_final]))
+        print(f"  solve_ivp RK45 + pinocchio.aba, rtol {rtol:.0e}: {scipy_seconds * 1e3:8.1f} ms, {sol.nfev:6d} "
+              f"evaluations, error {scipy_error:.1e}")
+        print(f"  rd.simulate rk4, dt {h * 1e3:5g} ms:       {rk4_seconds * 1e3:8.1f} ms, {rk4.stats.steps:6d} steps, "
+              f"error {rk4_error:.1e}: {scipy_seconds / rk4_seconds:5.1f}x faster")
+        print(f"  rd.simulate rk45, rtol {rtol:.0e}:         {rk45_seconds * 1e3:8.1f} ms, {adaptive.stats.steps:6d} steps, "
+              f"error {np.abs(adaptive.x[-1] - reference).max():.1e}: {scipy_seconds / rk45_seconds:5.1f}x faster")
+
+    rk4, rk4_seconds = timed(lambda: simulate("rk4", dt=dt, t_eval=[t_final]))
+    rk4_error = np.abs(rk4.x[-1] - reference).max()
+    for rtol in 10.0 ** -np.arange(6, 13):
+        sol, scipy_seconds, scipy_error = scipy_run(f, x0, t_final, rtol, scipy_reference)
+        if scipy_error <= rk4_error:
+            break
+    report(rk4, rk4_seconds, dt, sol, scipy_seconds, scipy_error, rtol)
+    sol, scipy_seconds, scipy_error = scipy_run(f, x0, t_final, 1e-6, scipy_reference)
+    h = dt
+    while rk4_error_at(simulate, 2 * h, t_final, reference) <= scipy_error:
+        h *= 2
+    rk4, rk4_seconds = timed(lambda: simulate("rk4", dt=h, t_eval=[t_final]))
+    report(rk4, rk4_seconds, h, sol, scipy_seconds, scipy_error, 1e-6)
+
+
 def panda(t_final):
     urdf = panda_urdf()
     robot = rd.Robot.from_urdf(urdf, locked_joints=FINGERS)
@@ -52,37 +108,43 @@ def panda(t_final):
     Kp, Kd = 100.0 * inertia, 20.0 * inertia  # omega = 10 rad/s, critically damped per joint
     x0 = np.concatenate([Q_HOME + 0.2, np.zeros(N)])
     control = rd.control.PDGravity(Kp, Kd, Q_HOME)
-    reference = rd.simulate(robot, x0, t_final, method="rk45", rtol=1e-12, atol=1e-12, t_eval=[t_final],
-                            control=control).x[-1]
-    res, seconds = timed(lambda: rd.simulate(robot, x0, t_final, dt=1e-3, control=control))
-    error = np.abs(res.x[-1] - reference).max()
-    print(f"Panda, {t_final:g} s, PD + gravity compensation")
-    print(f"  rd.simulate rk4 dt = 1 ms: {res.stats.steps / seconds:10.0f} steps/s, {seconds * 1e3:8.1f} ms, "
-          f"error {error:.1e}")
-
-    full = pin.buildModelFromUrdf(str(urdf))
-    model = pin.buildReducedModel(full, [full.getJointId(j) for j in FINGERS], pin.neutral(full))
-    data = model.createData()
+    model, data = pinocchio_panda(urdf)
 
     def f(t, x):
         q, v = x[:N], x[N:]
         tau = Kp * (Q_HOME - q) - Kd * v + pin.computeGeneralizedGravity(model, data, q)
         return np.concatenate([v, pin.aba(model, data, q, v, tau)])
 
-    # pinocchio's model may differ slightly (URDF joint friction): its own reference solution
-    scipy_reference = solve_ivp(f, (0.0, t_final), x0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
-    for rtol in 10.0 ** -np.arange(6, 13):
-        sol, scipy_seconds = timed(lambda: solve_ivp(f, (0.0, t_final), x0, method="RK45", rtol=rtol,
-                                                     atol=rtol * 1e-2, t_eval=[t_final]))
-        scipy_error = np.abs(sol.y[:, -1] - scipy_reference).max()
-        if scipy_error <= error:
-            break
-    print(f"  solve_ivp RK45 + pinocchio.aba, rtol {rtol:.0e}: {scipy_seconds * 1e3:8.1f} ms, {sol.nfev} evaluations, "
-          f"error {scipy_error:.1e}: rd.simulate rk4 {scipy_seconds / seconds:.1f}x faster")
-    adaptive, rk45_seconds = timed(lambda: rd.simulate(robot, x0, t_final, method="rk45", rtol=rtol, atol=rtol * 1e-2,
-                                                       t_eval=[t_final], control=control))
-    print(f"  rd.simulate rk45, rtol {rtol:.0e}: {rk45_seconds * 1e3:8.1f} ms, {adaptive.stats.steps} steps, error "
-          f"{np.abs(adaptive.x[-1] - reference).max():.1e}: {scipy_seconds / rk45_seconds:.1f}x faster than solve_ivp")
+    side_by_side(f"Panda, {t_final:g} s, PD + gravity compensation",
+                 lambda method, **options: rd.simulate(robot, x0, t_final, method=method, control=control, **options),
+                 f, x0, t_final, 1e-3)
+
+
+def elastic_panda(t_final):
+    """The reduced elastic-joint model (MATH.md §3) of Panda under elastic-joint PD; on the
+    Pinocchio side the link equation by pinocchio.aba and the motor equation in numpy."""
+    urdf = panda_urdf()
+    robot = rd.Robot.from_urdf(urdf, locked_joints=FINGERS)
+    N = robot.dof
+    K = 1e3 * np.diag(robot.mass_matrix(Q_HOME))  # link-side resonances of about 30 rad/s
+    B, D = np.full(N, 0.2), np.full(N, 0.5)
+    ej = rd.ElasticJointRobot(robot, stiffness=K, motor_inertia=B, damping=D)
+    Kp, Kd = np.full(N, 50.0), np.full(N, 5.0)
+    control = rd.control.ElasticPD(Kp, Kd, Q_HOME)
+    model, data = pinocchio_panda(urdf)
+    g_ref = pin.computeGeneralizedGravity(model, data, Q_HOME).copy()
+    theta_ref = Q_HOME + g_ref / K
+    x0 = np.concatenate([Q_HOME + 0.2, Q_HOME + 0.2, np.zeros(2 * N)])
+
+    def f(t, x):
+        q, theta, v, w = x[:N], x[N:2 * N], x[2 * N:3 * N], x[3 * N:]
+        spring = K * (q - theta) + D * (v - w)
+        tau = g_ref + Kp * (theta_ref - theta) - Kd * w
+        return np.concatenate([v, w, pin.aba(model, data, q, v, -spring), (tau + spring) / B])
+
+    side_by_side(f"elastic Panda, {t_final:g} s, elastic-joint PD",
+                 lambda method, **options: rd.simulate(ej, x0, t_final, method=method, control=control, **options),
+                 f, x0, t_final, 1e-3)
 
 
 def elastic_puma(t_final):
@@ -103,6 +165,7 @@ def main():
     parser.add_argument("--t-final", type=float, default=2.0)
     args = parser.parse_args()
     panda(args.t_final)
+    elastic_panda(args.t_final)
     elastic_puma(args.t_final)
 
 

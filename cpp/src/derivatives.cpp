@@ -155,12 +155,11 @@ ForwardDynamicsDerivatives forward_dynamics_derivatives(const Model& model, Data
                                                         const ConstVectorRef& qd, const ConstVectorRef& tau) {
   forward_dynamics(model, data, q, qd, tau);  // qdd, and M's Cholesky factor in data.llt
   rnea_derivatives(model, data, q, qd, data.qdd);
-  data.dqdd_dq = -data.dtau_dq;
-  data.llt.solveInPlace(data.dqdd_dq);
-  data.dqdd_dqd = -data.dtau_dqd;
-  data.llt.solveInPlace(data.dqdd_dqd);
+  // M^-1 by one solve, then two products (faster than two more solves)
   data.dqdd_dtau.setIdentity();
   data.llt.solveInPlace(data.dqdd_dtau);
+  data.dqdd_dq.noalias() = -data.dqdd_dtau * data.dtau_dq;
+  data.dqdd_dqd.noalias() = -data.dqdd_dtau * data.dtau_dqd;
   return {data.dqdd_dq, data.dqdd_dqd, data.dqdd_dtau};
 }
 

@@ -12,6 +12,7 @@ pybind11_add_module(_core
   bind_analysis.cpp
   bind_simulation.cpp
   bind_task_space.cpp
+  bind_derivatives.cpp
   bind_parallel.cpp
   bind_serialization.cpp
 )

@@ -19,6 +19,7 @@ PYBIND11_MODULE(_core, m) {
   robodyn::python::bind_analysis(m);
   robodyn::python::bind_simulation(m);
   robodyn::python::bind_task_space(m);
+  robodyn::python::bind_derivatives(m);
   robodyn::python::bind_parallel(m);
   robodyn::python::bind_serialization(m);  // after the classes it pickles
 }

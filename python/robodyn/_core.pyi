@@ -10,7 +10,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BodyInertia', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'set_batch_threads', 'set_num_threads', 'simulate_elastic', 'simulate_rigid', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
+__all__: list[str] = ['BodyInertia', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'coriolis_derivatives', 'coriolis_derivatives_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_derivatives', 'forward_dynamics_derivatives_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_jacobian', 'gravity_jacobian_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'linearize', 'linearize_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'rnea_derivatives', 'rnea_derivatives_batch', 'set_batch_threads', 'set_num_threads', 'simulate_elastic', 'simulate_rigid', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
 class JointType(enum.Enum):
     """
     Joint type: Revolute or Prismatic.
@@ -360,6 +360,14 @@ def coriolis_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, num
     """
     Coriolis and centrifugal torque c(q, qd). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def coriolis_derivatives(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (dc_dq, dc_dqd), (N, N) each, of the Coriolis and centrifugal vector c(q, qd) (rigid-body terms; dc_dq is C1 of the lecture's linearization).
+    """
+def coriolis_derivatives_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (dc_dq, dc_dqd), (N, N) each, of the Coriolis and centrifugal vector c(q, qd) (rigid-body terms; dc_dq is C1 of the lecture's linearization). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
 def coriolis_matrix(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     The Coriolis matrix S(q, qd) of the Christoffel symbols, (N, N): c = S qd, Mdot - 2 S skew-symmetric.
@@ -412,6 +420,14 @@ def forward_dynamics_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayL
     """
     Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (CRBA + Cholesky, every model; ValueError if M is not positive definite). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def forward_dynamics_derivatives(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (dqdd_dq, dqdd_dqd, dqdd_dtau), (N, N) each, of qdd = forward_dynamics(q, qd, tau): -M^-1 dtau_dq, -M^-1 dtau_dqd and M^-1 at that qdd (ValueError if M is not positive definite).
+    """
+def forward_dynamics_derivatives_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (dqdd_dq, dqdd_dqd, dqdd_dtau), (N, N) each, of qdd = forward_dynamics(q, qd, tau): -M^-1 dtau_dq, -M^-1 dtau_dqd and M^-1 at that qdd (ValueError if M is not positive definite). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
 def forward_dynamics_stiction(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocity_threshold: typing.SupportsFloat | typing.SupportsIndex) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
     """
     Forward dynamics with Karnopp-type stiction: coordinates with friction slower than velocity_threshold stay stuck (qdd = 0) while the friction that holds them is within their break-away levels, else they break away; the coupled stuck set is solved exactly. Returns (qdd, friction torque, stuck flags).
@@ -439,6 +455,14 @@ def friction_torque_batch(model: Model, qd: typing.Annotated[numpy.typing.ArrayL
 def get_num_threads() -> int:
     """
     The default number of threads of batch calls (set_num_threads).
+    """
+def gravity_jacobian(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    G(q) = dg/dq, (N, N): the gravity Jacobian, analytic, O(N^2).
+    """
+def gravity_jacobian_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    G(q) = dg/dq, (N, N): the gravity Jacobian, analytic, O(N^2). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def gravity_torque(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -483,6 +507,14 @@ def kinetic_energy(model: Model, data: Data, q: typing.Annotated[numpy.typing.Ar
 def kinetic_energy_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Kinetic energy T = 1/2 qd^T (M(q) + B_m) qd. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def linearize(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (MATH.md §4).
+    """
+def linearize_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (MATH.md §4). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def lugre_friction(model: Model, data: Data, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], z: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -543,6 +575,14 @@ def rnea(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, n
 def rnea_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Inverse dynamics tau = (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) (RNEA), the whole model: motors and friction when configured, LuGre friction in its steady state. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def rnea_derivatives(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (dtau_dq, dtau_dqd), (N, N) each, of the inverse dynamics tau = rnea(q, qd, qdd): the whole model (coordinate map, motors, friction slopes), analytic (Carpentier & Mansard recursion), O(N^2).
+    """
+def rnea_derivatives_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    (dtau_dq, dtau_dqd), (N, N) each, of the inverse dynamics tau = rnea(q, qd, qdd): the whole model (coordinate map, motors, friction slopes), analytic (Carpentier & Mansard recursion), O(N^2). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def set_batch_threads(n: typing.SupportsInt | typing.SupportsIndex | None) -> int | None:
     """

@@ -14,6 +14,10 @@ x = [q, qd] (+ the LuGre states z), the elastic state x = [q, theta, qd, thetad]
     OpenLoop(tau, t=None, zero_order_hold=False)
                                    tau(t) from samples (T, N) at times t (default: evenly over
                                    [0, t_final]), linear interpolation or zero-order hold
+    StateFeedback(K, x_ref, u_ref=None)
+                                   tau = u_ref - K (x - x_ref), x = [q, qd]: e.g. an LQR gain
+
+lqr(A, B, Q, R) gives the LQR gain K of a linearized model (Robot.linearize, ElasticJointRobot.linearize).
 
 A Python function f(t, x) -> tau passed as ``control`` works as well; it is called with the GIL
 at every stage and is much slower.
@@ -29,7 +33,7 @@ from . import _core
 from .elastic import ElasticJointRobot
 from .robot import Robot
 
-__all__ = ["ComputedTorque", "ElasticPD", "OpenLoop", "PD", "PDGravity"]
+__all__ = ["ComputedTorque", "ElasticPD", "OpenLoop", "PD", "PDGravity", "StateFeedback", "lqr"]
 
 
 def _gain(name: str, value: Any, n: int) -> np.ndarray:
@@ -124,3 +128,68 @@ class OpenLoop:
             raise ValueError(f"open-loop tau has shape {tau.shape}, expected (T, {system.dof})")
         t = np.linspace(0.0, t_final, len(tau)) if self.t is None else self.t
         return _core.OpenLoop(t, tau, self.zero_order_hold)
+
+
+class StateFeedback:
+    """Linear state feedback tau = u_ref - K (x - x_ref) on x = [q, qd] (a Robot; LuGre states are
+    not fed back): K (N, 2N), x_ref (2N,), u_ref (N,) (default 0), e.g. an LQR gain at an
+    equilibrium (x_ref = [q_e, 0], u_ref = g(q_e)). It runs in C++ as the PD law tau = Kp (q_r - q) -
+    Kd qd with Kp = K[:, :N], Kd = K[:, N:] and q_r = q_ref + Kp^-1 (u_ref + Kd qd_ref), the same
+    affine law; it needs a non-singular position gain Kp (ValueError otherwise: use a Python
+    controller f(t, x) then)."""
+
+    def __init__(self, K: Any, x_ref: Any, u_ref: Optional[Any] = None) -> None:
+        self.K, self.x_ref, self.u_ref = K, x_ref, u_ref
+
+    def _build(self, system: Any, t_final: float) -> _core.Controller:
+        N = _rigid(system, "StateFeedback").dof
+        K = np.asarray(self.K, dtype=float)
+        if K.shape != (N, 2 * N) or not np.all(np.isfinite(K)):
+            raise ValueError(f"K has shape {K.shape}, expected finite ({N}, {2 * N})")
+        x_ref = _vector("x_ref", self.x_ref, 2 * N)
+        u_ref = np.zeros(N) if self.u_ref is None else _vector("u_ref", self.u_ref, N)
+        Kp, Kd = K[:, :N], K[:, N:]
+        condition = np.linalg.cond(Kp)
+        if not condition < 1e12:
+            raise ValueError(f"StateFeedback needs a non-singular position gain K[:, :{N}] (condition number "
+                             f"{condition:.3e}); use a Python controller f(t, x)")
+        q_r = x_ref[:N] + np.linalg.solve(Kp, u_ref + Kd @ x_ref[N:])
+        return _core.PD(Kp, Kd, q_r)
+
+
+def _square(name: str, value: Any, n: int) -> np.ndarray:
+    M = np.asarray(value, dtype=float)
+    if M.shape != (n, n):
+        raise ValueError(f"{name} has shape {M.shape}, expected ({n}, {n})")
+    if not np.all(np.isfinite(M)):
+        raise ValueError(f"{name} must be finite")
+    return M
+
+
+def lqr(A: Any, B: Any, Q: Any, R: Any, riccati: bool = False) -> Any:
+    """The continuous-time LQR gain of dx/dt = A x + B u minimising the integral of x^T Q x + u^T R u:
+    u = -K x with K = R^-1 B^T S (m, n), S the stabilising solution of the algebraic Riccati equation
+    A^T S + S A - S B R^-1 B^T S + Q = 0 (scipy.linalg.solve_continuous_are). A (n, n), B (n, m);
+    Q and R are scalars, diagonals or matrices ((n, n), (m, m)). Returns K, or (K, S) when riccati.
+    ValueError for shapes that do not match, non-finite entries, or when no stabilising solution
+    exists ((A, B) not stabilisable, R not positive definite, ...)."""
+    from scipy.linalg import solve_continuous_are
+
+    B = np.asarray(B, dtype=float)
+    if B.ndim != 2:
+        raise ValueError(f"B has shape {B.shape}, expected (n, m)")
+    n, m = B.shape
+    A = _square("A", A, n)
+    Q, R = _gain("Q", Q, n), _gain("R", R, m)
+    if not np.all(np.isfinite(B)):
+        raise ValueError("B must be finite")
+    try:
+        S = solve_continuous_are(A, B, Q, R)
+    except (np.linalg.LinAlgError, ValueError) as error:
+        raise ValueError(f"lqr: no stabilising Riccati solution ({error})") from None
+    K = np.linalg.solve(R, B.T @ S)
+    growth = np.linalg.eigvals(A - B @ K).real.max()
+    if not growth < 0.0:
+        raise ValueError(f"lqr: the Riccati solution does not stabilise A - B K (largest real part of its "
+                         f"eigenvalues {growth:.3e}): is (A, B) stabilisable?")
+    return (K, S) if riccati else K

@@ -204,12 +204,10 @@ class ElasticJointRobot:
         """g(q), the link-side gravity torque (the motors' positions do not enter it)."""
         return self.model.gravity_torque(np.concatenate([q, q]))[: self.dof]
 
-    def _gravity_jacobian(self, q: np.ndarray, h: float = 1e-6) -> np.ndarray:
-        """dg/dq by central differences of gravity_torque, in one batch call."""
+    def _gravity_jacobian(self, q: np.ndarray) -> np.ndarray:
+        """G(q) = dg/dq, the link-side gravity Jacobian (analytic)."""
         N = self.dof
-        steps = np.vstack([h * np.eye(N), -h * np.eye(N)])
-        g = self.model.gravity_torque(np.tile(q, 2) + np.hstack([steps, steps]))[:, :N]
-        return (g[:N] - g[N:]).T / (2.0 * h)
+        return self.model.gravity_jacobian(np.concatenate([q, q]))[:N, :N]
 
     def equilibrium(self, theta: Any = None, tau: Any = None, q_guess: Any = None,
                     max_iterations: int = 50) -> Equilibrium:
@@ -220,8 +218,7 @@ class ElasticJointRobot:
         tau given: q solves g(q) = tau, by Newton's method from ``q_guess`` (default: the link
         positions of the equilibrium for theta = 0), and theta = q + K^-1 tau; g(q) = tau may have
         several solutions (one is found, usually the nearest to q_guess) or none (ValueError).
-        The Jacobian dg/dq comes from central differences of gravity_torque (analytic RNEA
-        derivatives will replace them).
+        The Jacobian dg/dq is analytic (Robot.gravity_jacobian).
         """
         if (theta is None) == (tau is None):
             raise ValueError("equilibrium: give exactly one of theta (motor positions) and tau (motor torques)")
@@ -262,3 +259,46 @@ class ElasticJointRobot:
                 break
         raise ValueError(f"no static equilibrium found for {what}: Newton's method did not converge "
                          f"(|residual| = {np.linalg.norm(residual(q)):.3e})")
+
+    # ---- linearization (MATH.md §3-4) ----
+
+    def _coupling(self, gains: np.ndarray) -> np.ndarray:
+        """[[G, -G], [-G, G]], G = diag(gains): the springs' (or dampers') matrix on (q, theta)."""
+        G = np.diag(gains)
+        return np.block([[G, -G], [-G, G]])
+
+    def linearize(self, x: Any, tau: Any = None) -> tuple:
+        """(A, B), (4N, 4N) and (4N, N), of xdot = dynamics(x, tau) linearized at the state
+        x = [q, theta, qd, thetad] under the motor torques tau (N,): exact, from the analytic
+        forward dynamics derivatives of the 2N-coordinate model (z = (q, theta)) and the springs
+        K_s = [[K, -K], [-K, K]] and dampers D_s (the same with D):
+
+            A = [[0, I], [dzdd/dz - M^-1 K_s, dzdd/dzd - M^-1 D_s]],  B = [[0], [M^-1 [0; I]]].
+
+        tau defaults to K (theta - q), the torque that holds a static equilibrium (give x =
+        equilibrium(...).state). There, for the reduced model, M = blockdiag(M(q), B) and
+        A = [[0, I], [-M^-1 (blockdiag(G(q), 0) + K_s), -M^-1 (D_s + friction slopes)]].
+        A batch x (T, 4N) (and tau (T, N)) gives (T, 4N, 4N) and (T, 4N, N) in one C++ call.
+        """
+        N = self.dof
+        x = np.asarray(x, dtype=float)
+        if x.ndim not in (1, 2) or x.shape[-1] != 4 * N:
+            raise ValueError(f"x has shape {x.shape}, expected ({4 * N},) or (T, {4 * N})")
+        z, zd = x[..., : 2 * N], x[..., 2 * N:]
+        if tau is None:
+            tau = self.stiffness * (z[..., N:] - z[..., :N])
+        tau = np.asarray(tau, dtype=float)
+        if tau.shape != x.shape[:-1] + (N,):
+            raise ValueError(f"tau has shape {tau.shape}, expected {x.shape[:-1] + (N,)}")
+        Ks, Ds = self._coupling(self.stiffness), self._coupling(self.damping)
+        # the generalized force on (q, theta): springs, dampers and the motor torques
+        u = -z @ Ks.T - zd @ Ds.T
+        u[..., N:] += tau
+        dz, dzd, Minv = self.model.forward_dynamics_derivatives(z, zd, u)
+        A = np.zeros(x.shape[:-1] + (4 * N, 4 * N))
+        A[..., : 2 * N, 2 * N:] = np.eye(2 * N)
+        A[..., 2 * N:, : 2 * N] = dz - Minv @ Ks
+        A[..., 2 * N:, 2 * N:] = dzd - Minv @ Ds
+        B = np.zeros(x.shape[:-1] + (4 * N, N))
+        B[..., 2 * N:, :] = Minv[..., :, N:]
+        return A, B

@@ -71,6 +71,17 @@ class StictionResult(NamedTuple):
     stuck: np.ndarray     # bool, True where the joint is held by stiction
 
 
+class LinearizationTerms(NamedTuple):
+    """The lecture's matrices of the model linearized along (q_d, qd_d, qdd_d) (MATH.md §4),
+    M dqdd + C2 dqd + D dq = du: (N, N) each, or (T, N, N) for a batch."""
+
+    M: np.ndarray   # M(q_d) + B_m
+    G: np.ndarray   # dg/dq at q_d
+    C1: np.ndarray  # dc/dq at (q_d, qd_d)
+    C2: np.ndarray  # dtau/dqd: dc/dqd, plus the friction slopes when friction is set
+    D: np.ndarray   # dtau/dq = G + C1 + d(M qdd_d)/dq
+
+
 def _transform(origin: Any) -> Any:
     """A 4x4 homogeneous transform (None: identity)."""
     return np.eye(4) if origin is None else origin
@@ -715,3 +726,53 @@ class Robot:
         complex-safe f; checked). See robodyn.task_space.coordinate_change.
         """
         return _task_space.coordinate_change(self, f, q, qd, jdot, max_condition)
+
+    # ---- derivatives and linearization (MATH.md §4) ----
+
+    def inverse_dynamics_derivatives(self, q: Any, qd: Any, qdd: Any) -> tuple:
+        """(dtau_dq, dtau_dqd) of inverse_dynamics at (q, qd, qdd): (N, N) each, or (T, N, N) for a
+        batch. Analytic (the Carpentier-Mansard recursion in C++, O(N^2)), the whole model: motors add
+        nothing (B_m is constant), friction its slope to dtau_dqd; with sgn Coulomb friction, the
+        step at qd_i = 0 is left out there (only the viscous slope counts). dtau/dqdd = mass_matrix(q).
+        """
+        return self._evaluate(_core.rnea_derivatives, _core.rnea_derivatives_batch, q, qd, qdd)
+
+    def forward_dynamics_derivatives(self, q: Any, qd: Any, tau: Any) -> tuple:
+        """(dqdd_dq, dqdd_dqd, dqdd_dtau) of forward_dynamics at (q, qd, tau): (N, N) each, or
+        (T, N, N) for a batch; -M^-1 dtau_dq, -M^-1 dtau_dqd and M^-1 at qdd = forward_dynamics(q, qd, tau)."""
+        return self._evaluate(_core.forward_dynamics_derivatives, _core.forward_dynamics_derivatives_batch, q, qd,
+                              tau)
+
+    def gravity_jacobian(self, q: Any) -> np.ndarray:
+        """G(q) = dg/dq: (N, N) or (T, N, N), analytic."""
+        return self._evaluate(_core.gravity_jacobian, _core.gravity_jacobian_batch, q)
+
+    def _trajectory_sample(self, q: Any, qd: Any, qdd: Any, where: str) -> tuple:
+        """(q, qd, qdd) as arrays; qd and qdd both omitted: zero (an equilibrium)."""
+        if (qd is None) != (qdd is None):
+            raise ValueError(f"{where}: give both qd and qdd (a trajectory sample) or neither (an equilibrium)")
+        q = np.asarray(q, dtype=float)
+        if qd is None:
+            qd = qdd = np.zeros_like(q)
+        return q, qd, qdd
+
+    def linearize(self, q: Any, qd: Any = None, qdd: Any = None) -> tuple:
+        """(A, B) of the state equation of x = [q, qd] linearized along (q, qd, qdd) (MATH.md §4):
+
+            A = [[0, I], [-M^-1 D, -M^-1 C2]],  B = [[0], [M^-1]],  D = dtau/dq, C2 = dtau/dqd,
+
+        (2N, 2N) and (2N, N), or (T, 2N, 2N) and (T, 2N, N) for a trajectory (T, N) evaluated in one
+        C++ call. With qd and qdd omitted: the equilibrium (q, 0) held by u_e = g(q), where
+        A = [[0, I], [-M^-1 G, 0]] (the lower right block is -M^-1 F_V with viscous friction).
+        """
+        q, qd, qdd = self._trajectory_sample(q, qd, qdd, "linearize")
+        return self._evaluate(_core.linearize, _core.linearize_batch, q, qd, qdd)
+
+    def linearization_terms(self, q: Any, qd: Any = None, qdd: Any = None) -> LinearizationTerms:
+        """The lecture's M, G, C1, C2, D of the linearized model M dqdd + C2 dqd + D dq = du along
+        (q, qd, qdd) (qd, qdd omitted: an equilibrium): G = dg/dq, C1 = dc/dq, C2 = dtau/dqd (= dc/dqd
+        without friction), D = G + C1 + d(M qdd)/dq = dtau/dq. (N, N) each, or (T, N, N) for a batch."""
+        q, qd, qdd = self._trajectory_sample(q, qd, qdd, "linearization_terms")
+        D, C2 = self.inverse_dynamics_derivatives(q, qd, qdd)
+        C1 = self._evaluate(_core.coriolis_derivatives, _core.coriolis_derivatives_batch, q, qd)[0]
+        return LinearizationTerms(self.mass_matrix(q), self.gravity_jacobian(q), C1, C2, D)
