@@ -161,9 +161,10 @@ ClosedChainData::ClosedChainData(const ClosedChain& chain) : data(chain.model())
   A = MatrixXd::Zero(m, m);
   h = VectorXd::Zero(N);
   gamma = VectorXd::Zero(m);
-  llt_M = Eigen::LLT<MatrixXd>(N);
-  llt_A = Eigen::LLT<MatrixXd>(m);
-  llt_closed = Eigen::LLT<MatrixXd>(n_a);
+  // sized and initialized (LLT(n) leaves its status unset, and moving it reads that)
+  llt_M.compute(MatrixXd::Identity(N, N));
+  llt_A.compute(MatrixXd::Identity(m, m));
+  llt_closed.compute(MatrixXd::Identity(n_a, n_a));
 }
 
 const VectorXd& loop_residual(const ClosedChain& chain, ClosedChainData& d, const ConstVectorRef& q) {

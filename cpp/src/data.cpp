@@ -33,7 +33,7 @@ Data::Data(const Model& model) {
   M_held = MatrixXd::Zero(N, N);
   tau_net = VectorXd::Zero(N);
   f_hold = VectorXd::Zero(N);
-  llt = Eigen::LLT<MatrixXd>(N);
+  llt.compute(MatrixXd::Identity(N, N));  // sized and initialized (LLT(N) leaves its status unset)
   s0.assign(n, Vector6d::Zero());
   sdot0.assign(n, Vector6d::Zero());
   v_r.assign(n, Vector6d::Zero());

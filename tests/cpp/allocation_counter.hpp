@@ -6,7 +6,8 @@
 // aligned_alloc also count what Eigen allocates: its aligned_malloc calls std::malloc, inlined
 // into the compiled library, where operator new does not see it. EIGEN_RUNTIME_NO_MALLOC
 // (defined before any include, NDEBUG undefined) adds Eigen's own check of the code compiled
-// in the test file.
+// in the test file. Under AddressSanitizer, which owns malloc, the C functions are not replaced:
+// its allocation hook counts every allocation instead (operator new's included).
 #pragma once
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
@@ -79,7 +80,25 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
-#if defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)
+#define ROBODYN_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ROBODYN_TEST_ASAN 1
+#endif
+#endif
+
+#if defined(ROBODYN_TEST_ASAN)
+// from <sanitizer/allocator_interface.h> (not installed with every compiler)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+
+namespace {
+void count_malloc(const volatile void*, std::size_t) { ++mallocs; }
+void ignore_free(const volatile void*) {}
+[[maybe_unused]] const int malloc_hook_installed = __sanitizer_install_malloc_and_free_hooks(count_malloc, ignore_free);
+}  // namespace
+#elif defined(__GLIBC__)
 // glibc lets a program replace malloc; these forward to glibc's own allocator
 extern "C" {
 void* __libc_malloc(std::size_t);
