@@ -27,6 +27,12 @@ void validate_placement(const std::string& what, const Placement& P) {
     throw ModelError(what + " rotation is not a proper rotation matrix (|R^T R - I| = " + fmt(err) + ")");
 }
 
+// Finite mass, centre of mass and inertia can still overflow in m c and m c x c x (huge values)
+void require_finite_inertia(const std::string& body, const Inertia& I) {
+  if (!std::isfinite(I.m) || !I.h.allFinite() || !I.I.allFinite())
+    throw ModelError("body '" + body + "': inertial parameters overflow (m c or m |c|^2 is not finite)");
+}
+
 // A rotation whose z axis is the unit vector a: x is the coordinate axis least aligned
 // with a, made orthogonal to it (well conditioned for every a).
 Matrix3d rotation_z_to(const Vector3d& a) {
@@ -121,11 +127,13 @@ int Model::add_body(const std::string& name, const std::string& parent_name, con
   const Placement U{R_a.transpose() * body_placement.R, R_a.transpose() * body_placement.p};
   const Vector3d c = U.R * inertia.com + U.p;
   const Matrix3d Ic = U.R * inertia.inertia * U.R.transpose();
+  const Inertia body_inertia = Inertia::from_com(inertia.mass, c, Ic);
+  require_finite_inertia(name, body_inertia);
 
   parent.push_back(frames[f].body);
   joint_type.push_back(type);
   X_tree.push_back(X);
-  I.push_back(Inertia::from_com(inertia.mass, c, Ic));
+  I.push_back(body_inertia);
   user_frame.push_back(U);
   body_names.push_back(name);
   joint_names.push_back(joint_name);
@@ -176,9 +184,11 @@ void Model::set_motors(const VectorXd& I_m, const MatrixXd& G) {
     if (!(I_m[k] > 0.0)) throw ModelError("rotor inertia of motor " + std::to_string(k) + " must be positive, got " + fmt(I_m[k]));
   if (Eigen::FullPivLU<MatrixXd>(G).rank() < G.rows())
     throw ModelError("transmission Gamma is singular (rank below the number of motors)");
+  const MatrixXd B = G.transpose() * I_m.asDiagonal() * G;
+  require_finite("reflected rotor inertia Gamma^T diag(I_m) Gamma (overflow)", B);
   rotor_inertia = I_m;
   Gamma = G;
-  B_m = G.transpose() * I_m.asDiagonal() * G;
+  B_m = B;
 }
 
 void Model::set_friction(int i, const JointFriction& f) {
@@ -206,7 +216,15 @@ int Model::add_fixed_body(const std::string& name, const std::string& parent_nam
   if (body >= 0 && inertia.mass > 0.0) {
     // merge: express the link's inertia in the carrying body's internal frame
     const Placement P = internal_placement_(id);
-    I[body] += Inertia::from_com(inertia.mass, P.R * inertia.com + P.p, P.R * inertia.inertia * P.R.transpose());
+    Inertia merged = I[body];
+    merged += Inertia::from_com(inertia.mass, P.R * inertia.com + P.p, P.R * inertia.inertia * P.R.transpose());
+    try {
+      require_finite_inertia(name, merged);
+    } catch (const ModelError&) {
+      frames.pop_back();  // leave the model as it was
+      throw;
+    }
+    I[body] = merged;
   }
   return id;
 }

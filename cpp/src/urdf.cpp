@@ -1,6 +1,7 @@
 #include "robodyn/urdf.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -41,9 +42,24 @@ std::mutex parser_mutex;  // console_bridge's handler is global
     capture.messages += std::string(capture.messages.empty() ? "" : "; ") + e.what();
   }
   console_bridge::useOutputHandler(previous);
-  if (!model)
+  // urdfdom logs some errors (an <inertial> it cannot read) and goes on with the element cleared
+  if (!model || !capture.messages.empty())
     throw ModelError("malformed URDF: " + (capture.messages.empty() ? std::string("parse failed") : capture.messages));
   return model;
+}
+
+// URDF texts with more <link> elements than this are refused before parsing: urdfdom recurses
+// once per link along the tree (its model's destructor overflows the stack near 100000 links),
+// and a Data workspace holds about 50 N x N matrices (370 MB at N = 1000)
+constexpr std::size_t max_links = 1000;
+
+std::size_t count_links(const std::string& xml) {
+  std::size_t n = 0;
+  for (std::size_t at = xml.find("<link"); at != std::string::npos; at = xml.find("<link", at + 5)) {
+    const char next = at + 5 < xml.size() ? xml[at + 5] : '\0';
+    if (next == '>' || next == '/' || std::isspace(static_cast<unsigned char>(next))) ++n;
+  }
+  return n;
 }
 
 Placement placement_of(const ::urdf::Pose& pose) {
@@ -72,6 +88,8 @@ JointLimits limits_of(const ::urdf::Joint& joint) {
     l.upper = joint.limits->upper;
   }
   if (joint.limits) {
+    if (joint.limits->velocity < 0.0 || joint.limits->effort < 0.0)
+      throw ModelError("joint '" + joint.name + "' <limit>: velocity and effort must be non-negative");
     if (joint.limits->velocity > 0.0) l.velocity = joint.limits->velocity;
     if (joint.limits->effort > 0.0) l.effort = joint.limits->effort;
   }
@@ -94,6 +112,8 @@ class Builder {
     const ::urdf::LinkConstSharedPtr root = options_.root.empty() ? urdf_.getRoot() : urdf_.getLink(options_.root);
     if (!root) throw ModelError("URDF has no link named '" + options_.root + "' (root)");
     check_single_parents();
+    // every <inertial> of the file is physical, the root's too (the fixed base, left out of the model)
+    for (const auto& [name, link] : urdf_.links_) validate_inertia(name, inertia_of(*link));
     for (const std::string& name : options_.locked_joints)
       if (!urdf_.getJoint(name)) throw ModelError("URDF has no joint named '" + name + "' (locked_joints)");
     model_ = Model(root->name);
@@ -209,6 +229,9 @@ class Builder {
 }  // namespace
 
 Model load_string(const std::string& xml, const Options& options) {
+  if (const std::size_t n = count_links(xml); n > max_links)
+    throw ModelError("URDF has " + std::to_string(n) + " <link> elements, more than robodyn reads (" +
+                     std::to_string(max_links) + ")");
   const ::urdf::ModelInterfaceSharedPtr urdf = parse(xml);
   return Builder(*urdf, options).build();
 }
