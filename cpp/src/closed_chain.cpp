@@ -44,7 +44,15 @@ Matrix3Xd free_directions(const Model& model, const LoopConstraint& loop) {
     throw ModelError("loop " + frame_label(model, loop.frame_a) + " - " + frame_label(model, loop.frame_b) +
                      ": the two frames never move relative to each other");
   const int k = static_cast<int>((sigma.array() > 1e-9 * sigma[0]).count());
-  return svd.matrixU().leftCols(k);
+  const MatrixXd U = svd.matrixU().leftCols(k);
+  // the base axes when k of them span the range (a planar loop in the x-y plane gets x and y)
+  Matrix3Xd axes(3, 0);
+  for (int i = 0; i < 3; ++i)
+    if ((U.transpose() * Vector3d::Unit(i)).norm() > 1.0 - 1e-12) {
+      axes.conservativeResize(3, axes.cols() + 1);
+      axes.col(axes.cols() - 1) = Vector3d::Unit(i);
+    }
+  return axes.cols() == k ? axes : Matrix3Xd(U);
 }
 
 // The given directions made orthonormal in order (Gram-Schmidt by a QR factorization, signs
@@ -136,6 +144,17 @@ ClosedChain::ClosedChain(Model model, std::vector<LoopConstraint> loops, std::ve
                      fmt(options.alpha) + ", beta " + fmt(options.beta) + ", tolerance " + fmt(options.tolerance) +
                      ", max_iterations " + std::to_string(options.max_iterations));
   length_scale_ = robodyn::length_scale(model_);
+}
+
+std::vector<int> base_coordinates(const Model& model) {
+  std::vector<int> out;
+  for (int j = 0; j < model.dof(); ++j)
+    for (int i = 0; i < model.nbodies(); ++i)
+      if (model.parent[i] < 0 && (model.has_coordinate_map() ? model.T(i, j) != 0.0 : i == j)) {
+        out.push_back(j);
+        break;
+      }
+  return out;
 }
 
 ClosedChainData::ClosedChainData(const ClosedChain& chain) : data(chain.model()) {
@@ -242,14 +261,18 @@ const VectorXd& solve_positions(const ClosedChain& chain, ClosedChainData& d, co
   d.q = q_guess;
   for (int j = 0; j < chain.dof(); ++j) d.q[chain.actuated()[j]] = q_act[j];
   double e = loop_residual(chain, d, d.q).lpNorm<Eigen::Infinity>();
-  for (int it = 0; it < chain.options().max_iterations && e > tol; ++it) {
-    // Newton step on the passive coordinates, halved until |phi| decreases
-    if (!factor_passive(chain, d, d.q))
+  // Newton steps on the passive coordinates, each halved until |phi| decreases, and one more
+  // once within the tolerance (quadratic convergence takes it to round-off)
+  for (int it = 0; it < chain.options().max_iterations && e > 0.0; ++it) {
+    const bool converged = e <= tol;
+    if (!factor_passive(chain, d, d.q)) {
+      if (converged) break;
       throw std::domain_error("closed chain: the loops do not close from this guess: Newton met a singular "
                               "configuration (K_p singular) at |phi| = " + fmt(e) + "; q_act may be out of reach");
+    }
     d.dq_p = d.lu.solve(d.phi);  // phi at d.q: the last residual evaluated
     double step = 1.0, e_trial = e;
-    for (int halvings = 0; halvings < 30; ++halvings, step *= 0.5) {
+    for (int halvings = 0; halvings < (converged ? 1 : 30); ++halvings, step *= 0.5) {
       d.q_trial = d.q;
       for (int j = 0; j < static_cast<int>(passive.size()); ++j) d.q_trial[passive[j]] -= step * d.dq_p[j];
       e_trial = loop_residual(chain, d, d.q_trial).lpNorm<Eigen::Infinity>();
@@ -258,6 +281,7 @@ const VectorXd& solve_positions(const ClosedChain& chain, ClosedChainData& d, co
     if (!(e_trial < e)) break;
     d.q = d.q_trial;
     e = e_trial;
+    if (converged) break;
   }
   if (!(e <= tol))
     throw std::domain_error("closed chain: the loops do not close from this guess (|phi| = " + fmt(e) +

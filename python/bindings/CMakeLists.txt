@@ -11,6 +11,7 @@ pybind11_add_module(_core
   bind_elastic.cpp
   bind_analysis.cpp
   bind_simulation.cpp
+  bind_closed_chain.cpp
   bind_task_space.cpp
   bind_derivatives.cpp
   bind_parallel.cpp

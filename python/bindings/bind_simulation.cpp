@@ -290,6 +290,19 @@ void bind_simulation(py::module_& m) {
       "model"_a, "elastic"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
       "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),
       (std::string(doc) + " Elastic: x = [q, theta, qd, thetad].").c_str());
+  m.def(
+      "simulate_closed_chain",
+      [](const ClosedChain& chain, const Array& x0, const Array& t_eval, const py::object& control,
+         const std::string& method, double dt, double rtol, double atol, double max_step, long max_steps,
+         const std::optional<Array>& effort, const std::optional<py::function>& progress) {
+        ClosedChainData data(chain);
+        return simulate(ClosedChainSystem(chain), data, x0, t_eval, control,
+                        settings_arg(method, dt, rtol, atol, max_step, max_steps), effort, progress);
+      },
+      "chain"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
+      "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),
+      (std::string(doc) + " Closed chain: x = [q, qd] of the tree (2N), torques tau_a on the actuated coordinates, "
+                          "Baumgarte-stabilised KKT dynamics.").c_str());
 }
 
 }  // namespace robodyn::python

@@ -17,6 +17,7 @@ PYBIND11_MODULE(_core, m) {
   robodyn::python::bind_kinematics(m);
   robodyn::python::bind_elastic(m);
   robodyn::python::bind_analysis(m);
+  robodyn::python::bind_closed_chain(m);  // before simulate_closed_chain names its ClosedChain
   robodyn::python::bind_simulation(m);
   robodyn::python::bind_task_space(m);
   robodyn::python::bind_derivatives(m);

@@ -10,7 +10,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BodyInertia', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'coriolis', 'coriolis_batch', 'coriolis_derivatives', 'coriolis_derivatives_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_derivatives', 'forward_dynamics_derivatives_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_jacobian', 'gravity_jacobian_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'linearize', 'linearize_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'rnea_derivatives', 'rnea_derivatives_batch', 'set_batch_threads', 'set_num_threads', 'simulate_elastic', 'simulate_rigid', 'urdf_load', 'urdf_load_string', 'with_rotor_bodies']
+__all__: list[str] = ['BodyInertia', 'ClosedChain', 'ClosedChainData', 'ClosedChainOptions', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'LoopConstraint', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'assemble', 'assemble_batch', 'base_coordinates', 'closed_chain_dynamics', 'closed_chain_dynamics_batch', 'closed_chain_forward_dynamics', 'closed_chain_forward_dynamics_batch', 'closed_chain_inverse_dynamics', 'closed_chain_inverse_dynamics_batch', 'closed_chain_mass_matrix', 'closed_chain_mass_matrix_batch', 'coriolis', 'coriolis_batch', 'coriolis_derivatives', 'coriolis_derivatives_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_derivatives', 'forward_dynamics_derivatives_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_jacobian', 'gravity_jacobian_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'linearize', 'linearize_batch', 'loop_acceleration_bias', 'loop_acceleration_bias_batch', 'loop_jacobian', 'loop_jacobian_batch', 'loop_residual', 'loop_residual_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'rnea_derivatives', 'rnea_derivatives_batch', 'set_batch_threads', 'set_num_threads', 'simulate_closed_chain', 'simulate_elastic', 'simulate_rigid', 'solve_positions', 'solve_positions_batch', 'urdf_load', 'urdf_load_string', 'velocity_map', 'velocity_map_batch', 'with_rotor_bodies']
 class JointType(enum.Enum):
     """
     Joint type: Revolute or Prismatic.
@@ -307,6 +307,99 @@ class ElasticData:
     """
     def __init__(self, model: Model) -> None:
         ...
+class LoopConstraint:
+    """
+    The origins of frames frame_a and frame_b coincide along `directions` (k, 3), rows in base coordinates (k = 0: chosen by ClosedChain).
+    """
+    def __init__(self, frame_a: typing.SupportsInt | typing.SupportsIndex, frame_b: typing.SupportsInt | typing.SupportsIndex, directions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    @property
+    def directions(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def frame_a(self) -> int:
+        ...
+    @property
+    def frame_b(self) -> int:
+        ...
+class ClosedChainOptions:
+    """
+    Baumgarte stabilisation phi'' + 2 alpha phi' + beta^2 phi = 0, and Newton's tolerance (relative to the chain's length scale) and iterations.
+    """
+    def __init__(self, alpha: typing.SupportsFloat | typing.SupportsIndex = 10.0, beta: typing.SupportsFloat | typing.SupportsIndex = 10.0, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12, max_iterations: typing.SupportsInt | typing.SupportsIndex = 50) -> None:
+        ...
+    @property
+    def alpha(self) -> float:
+        ...
+    @property
+    def beta(self) -> float:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @property
+    def tolerance(self) -> float:
+        ...
+class ClosedChain:
+    """
+    A tree model (copied) closed by loop constraints, with its actuated coordinates.
+    """
+    def __init__(self, model: Model, loops: collections.abc.Sequence[LoopConstraint], actuated: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], options: ClosedChainOptions = ...) -> None:
+        ...
+    @property
+    def actuated(self) -> list[int]:
+        """
+        Indices of the actuated coordinates.
+        """
+    @property
+    def constraints(self) -> int:
+        """
+        m = N - n_a.
+        """
+    @property
+    def dof(self) -> int:
+        """
+        n_a, the independent (actuated) coordinates.
+        """
+    @property
+    def length_scale(self) -> float:
+        """
+        Newton's length scale (m).
+        """
+    @property
+    def loops(self) -> list[LoopConstraint]:
+        """
+        The loops, with their (orthonormal) directions.
+        """
+    @property
+    def model(self) -> Model:
+        """
+        A copy of the tree model.
+        """
+    @property
+    def options(self) -> ClosedChainOptions:
+        ...
+    @property
+    def passive(self) -> list[int]:
+        """
+        Indices of the passive coordinates.
+        """
+    @property
+    def tree_dof(self) -> int:
+        """
+        N, the tree coordinates.
+        """
+class ClosedChainData:
+    """
+    Workspace of the closed-chain functions for one chain.
+    """
+    def __init__(self, chain: ClosedChain) -> None:
+        ...
+    @property
+    def loop_forces(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        lambda (m,) of the last closed_chain_dynamics: M qdd + h = S tau_a + K^T lambda.
+        """
 class Controller:
     """
     A control law tau(t, x) evaluated in C++ at every integrator stage.
@@ -351,6 +444,50 @@ def aba(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, nu
 def aba_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Forward dynamics qdd = (M + B_m)^-1 (tau - c - g - tau_f) (ABA; ValueError unless model.is_tree). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def assemble(chain: ClosedChain, data: ClosedChainData, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The closed state x = [q, qd] (2N,) of the actuated (q_act, qd_act), Newton from q_guess.
+    """
+def assemble_batch(chain: ClosedChain, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The closed state x = [q, qd] (2N,) of the actuated (q_act, qd_act), Newton from q_guess. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def base_coordinates(model: Model) -> list[int]:
+    """
+    The coordinates of the joints carried by the base (the default actuated coordinates).
+    """
+def closed_chain_dynamics(chain: ClosedChain, data: ClosedChainData, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    qdd (N,) of the constrained tree at any state (q, qd): KKT with Baumgarte stabilisation; the loop forces of a single call are in data.loop_forces.
+    """
+def closed_chain_dynamics_batch(chain: ClosedChain, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    qdd (N,) of the constrained tree at any state (q, qd): KKT with Baumgarte stabilisation; the loop forces of a single call are in data.loop_forces. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def closed_chain_forward_dynamics(chain: ClosedChain, data: ClosedChainData, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    qdd_a (n_a,) of the closed chain under actuated torques tau_act (projected form).
+    """
+def closed_chain_forward_dynamics_batch(chain: ClosedChain, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    qdd_a (n_a,) of the closed chain under actuated torques tau_act (projected form). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def closed_chain_inverse_dynamics(chain: ClosedChain, data: ClosedChainData, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    tau_a (n_a,): the actuator torques of the motion (q_act, qd_act, qdd_act).
+    """
+def closed_chain_inverse_dynamics_batch(chain: ClosedChain, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    tau_a (n_a,): the actuator torques of the motion (q_act, qd_act, qdd_act). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def closed_chain_mass_matrix(chain: ClosedChain, data: ClosedChainData, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    M_closed = W^T M W (n_a, n_a) at the actuated q_act.
+    """
+def closed_chain_mass_matrix_batch(chain: ClosedChain, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    M_closed = W^T M W (n_a, n_a) at the actuated q_act. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def coriolis(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -516,6 +653,30 @@ def linearize_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, nu
     """
     (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (MATH.md §4). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def loop_acceleration_bias(chain: ClosedChain, data: ClosedChainData, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Kdot qd (m,): phi'' = K qdd + Kdot qd.
+    """
+def loop_acceleration_bias_batch(chain: ClosedChain, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Kdot qd (m,): phi'' = K qdd + Kdot qd. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def loop_jacobian(chain: ClosedChain, data: ClosedChainData, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    K(q) = dphi/dq (m, N).
+    """
+def loop_jacobian_batch(chain: ClosedChain, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    K(q) = dphi/dq (m, N). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def loop_residual(chain: ClosedChain, data: ClosedChainData, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    phi(q) (m,): the loop-closure error D^T (p_a - p_b) of every loop.
+    """
+def loop_residual_batch(chain: ClosedChain, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    phi(q) (m,): the loop-closure error D^T (p_a - p_b) of every loop. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
 def lugre_friction(model: Model, data: Data, qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], z: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Friction torque with the LuGre states z: sigma0 z + sigma1 dz/dt + sigma2 v at LuGre joints, the static friction elsewhere.
@@ -592,6 +753,10 @@ def set_num_threads(n: typing.SupportsInt | typing.SupportsIndex) -> None:
     """
     Sets the default number of threads of every batch (*_batch) call: the T samples are split into n contiguous chunks, one thread and workspace each, with results identical to one thread. Default 1.
     """
+def simulate_closed_chain(chain: ClosedChain, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t_eval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], control: typing.Any, method: str, dt: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex, atol: typing.SupportsFloat | typing.SupportsIndex, max_step: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, effort: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, progress: collections.abc.Callable | None = None) -> tuple:
+    """
+    Integrates from t = 0, x0 to every time of t_eval under control (a Controller, or a Python function f(t, x) -> tau called at every stage with the GIL). method 'rk4' (steps of at most dt) or 'rk45' (Dormand-Prince 5(4), rtol, atol, max_step, max_steps). effort: clip tau to [-effort, effort]. progress(k, T) is called after each output. Returns (x, u, energy, steps, rejected, success). Closed chain: x = [q, qd] of the tree (2N), torques tau_a on the actuated coordinates, Baumgarte-stabilised KKT dynamics.
+    """
 def simulate_elastic(model: Model, elastic: ElasticJoints, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t_eval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], control: typing.Any, method: str, dt: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex, atol: typing.SupportsFloat | typing.SupportsIndex, max_step: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, effort: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, progress: collections.abc.Callable | None = None) -> tuple:
     """
     Integrates from t = 0, x0 to every time of t_eval under control (a Controller, or a Python function f(t, x) -> tau called at every stage with the GIL). method 'rk4' (steps of at most dt) or 'rk45' (Dormand-Prince 5(4), rtol, atol, max_step, max_steps). effort: clip tau to [-effort, effort]. progress(k, T) is called after each output. Returns (x, u, energy, steps, rejected, success). Elastic: x = [q, theta, qd, thetad].
@@ -600,6 +765,14 @@ def simulate_rigid(model: Model, x0: typing.Annotated[numpy.typing.ArrayLike, nu
     """
     Integrates from t = 0, x0 to every time of t_eval under control (a Controller, or a Python function f(t, x) -> tau called at every stage with the GIL). method 'rk4' (steps of at most dt) or 'rk45' (Dormand-Prince 5(4), rtol, atol, max_step, max_steps). effort: clip tau to [-effort, effort]. progress(k, T) is called after each output. Returns (x, u, energy, steps, rejected, success). Rigid: x = [q, qd] (+ the LuGre states z).
     """
+def solve_positions(chain: ClosedChain, data: ClosedChainData, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    q (N,) closing every loop with the actuated coordinates q_act, by Newton from q_guess (N,) (ValueError without convergence or at a singular configuration).
+    """
+def solve_positions_batch(chain: ClosedChain, q_act: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_guess: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    q (N,) closing every loop with the actuated coordinates q_act, by Newton from q_guess (N,) (ValueError without convergence or at a singular configuration). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
 def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool) -> Model:
     """
     A fixed-base model from a URDF file; `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>.
@@ -607,6 +780,14 @@ def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Seq
 def urdf_load_string(xml: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool) -> Model:
     """
     The same as urdf_load from URDF XML text.
+    """
+def velocity_map(chain: ClosedChain, data: ClosedChainData, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    W = dq/dq_a (N, n_a) at a closed configuration q: qd = W qd_a.
+    """
+def velocity_map_batch(chain: ClosedChain, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    W = dq/dq_a (N, n_a) at a closed configuration q: qd = W qd_a. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def with_rotor_bodies(model: Model, rotor_inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gear_ratio: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rotor_mass: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rotor_transverse_inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], coordinates: RotorCoordinates) -> Model:
     """

@@ -209,17 +209,28 @@ class Robot:
     @classmethod
     def from_urdf(cls, path_or_xml: str | os.PathLike, root: Optional[str] = None, tip: Optional[str] = None,
                   locked_joints: Sequence[str] = (), gravity: Sequence[float] = (0.0, 0.0, -9.81),
-                  friction: bool = True) -> Robot:
+                  friction: bool = True, loops: Optional[Sequence] = None,
+                  actuated: Optional[Sequence] = None) -> Any:
         """Loads a URDF file, or URDF XML text (a str starting with "<").
 
         root/tip extract the chain between two links; locked_joints are welded at position 0;
         fixed joints are merged. Floating and planar joints are rejected. With `friction`, each
         joint's <dynamics damping="" friction=""> becomes viscous and Coulomb friction.
+        loops: closes the URDF tree into a closed chain, [(frame_a, frame_b[, directions]), ...],
+        with the `actuated` coordinates (default: the joints on the base): returns a
+        robodyn.closed_chain.ClosedChainRobot instead of a Robot.
         """
         options = (root or "", tip or "", list(locked_joints), gravity, friction)
         if isinstance(path_or_xml, str) and path_or_xml.lstrip().startswith("<"):
-            return cls._from_model(_core.urdf_load_string(path_or_xml, *options))
-        return cls._from_model(_core.urdf_load(os.fspath(path_or_xml), *options))
+            robot = cls._from_model(_core.urdf_load_string(path_or_xml, *options))
+        else:
+            robot = cls._from_model(_core.urdf_load(os.fspath(path_or_xml), *options))
+        if loops is None:
+            if actuated is not None:
+                raise ValueError("from_urdf: actuated needs loops (a closed chain)")
+            return robot
+        from .closed_chain import ClosedChainRobot
+        return ClosedChainRobot(robot, loops, actuated)
 
     @classmethod
     def from_dh(cls, rows: Sequence[dict], convention: str = "standard",

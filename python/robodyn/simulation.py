@@ -16,6 +16,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from . import _core, control as _control
+from .closed_chain import ClosedChainRobot
 from .elastic import ElasticJointRobot
 from .robot import Robot
 
@@ -80,7 +81,9 @@ def _state_size(system: Any) -> tuple:
         return 4 * system.dof, (2 * system.dof if "lugre" in system.model.friction.model else 0)
     if isinstance(system, Robot):
         return 2 * system.dof, (system.dof if "lugre" in system.friction.model else 0)
-    raise ValueError(f"system must be a Robot or an ElasticJointRobot, got {type(system).__name__}")
+    if isinstance(system, ClosedChainRobot):
+        return 2 * system.tree_dof, 0
+    raise ValueError(f"system must be a Robot, an ElasticJointRobot or a ClosedChainRobot, got {type(system).__name__}")
 
 
 def _initial_state(system: Any, x0: Any, form: str) -> np.ndarray:
@@ -88,6 +91,10 @@ def _initial_state(system: Any, x0: Any, form: str) -> np.ndarray:
     if form == "momentum" and (nz or isinstance(system, ElasticJointRobot)):
         raise ValueError("form 'momentum' applies to rigid robots without LuGre friction (it has no bristle states)")
     x = np.asarray(x0, dtype=float)
+    if isinstance(system, ClosedChainRobot) and form == "momentum":
+        raise ValueError("form 'momentum' applies to rigid robots, not to a ClosedChainRobot")
+    if isinstance(system, ClosedChainRobot) and x.shape == (2 * system.dof,):
+        x = system.state(x[:system.dof], x[system.dof:])  # [q_act, qd_act]: the closed tree state
     if nz and x.shape == (nx,):
         x = np.concatenate([x, np.zeros(nz)])  # the bristles start relaxed
     if x.shape != (nx + nz,):
@@ -178,6 +185,9 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
     t_eval: output times within [0, t_final]; default every dt from 0 to t_final (the last
     interval shortened), or 1001 evenly spaced times for rk45 without dt.
     saturate: clip the torques to the effort limits (robot.limits.effort; infinite ones do not clip).
+    A ClosedChainRobot (robodyn.closed_chain): x = [q, qd] of its tree (2N; x0 may also be the
+    actuated [q_act, qd_act], completed by five_bar.state), torques on the actuated coordinates
+    (None, OpenLoop, samples or a callable f(t, x)), the loops held by Baumgarte stabilisation.
     PD + gravity compensation without saturation integrates the gravity-free model under the PD
     part: g(q) cancels exactly in the closed loop, and u and the energy are those of the robot.
     """
@@ -204,6 +214,9 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
         if isinstance(system, ElasticJointRobot):
             out = _core.simulate_elastic(system._core_model, system._elastic, x, times, controller, *settings,
                                          effort=effort, progress=progress)
+        elif isinstance(system, ClosedChainRobot):
+            out = _core.simulate_closed_chain(system._chain, x, times, controller, *settings, effort=effort,
+                                              progress=progress)
         else:
             run = _core.simulate_momentum if form == "momentum" else _core.simulate_rigid
             out = run(system._model, x, times, controller, *settings, effort=effort, progress=progress)

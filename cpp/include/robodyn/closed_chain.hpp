@@ -28,7 +28,8 @@ using Matrix3Xd = Eigen::Matrix<double, 3, Eigen::Dynamic>;
 /// along the columns of `directions` (base coordinates; orthonormalized by ClosedChain). Two
 /// in-plane directions close a planar loop with a revolute joint, three a spatial one with a
 /// spherical joint. No columns: ClosedChain chooses the directions in which the two origins can
-/// move relative to each other (the range of their relative Jacobian over generic configurations).
+/// move relative to each other (the range of their relative Jacobian over generic configurations;
+/// the base axes when as many of them span it, e.g. x and y for a loop in the x-y plane).
 struct LoopConstraint {
   int frame_a = 0;
   int frame_b = 0;
@@ -71,6 +72,11 @@ class ClosedChain {
   double length_scale_ = 1.0;
 };
 
+/// The coordinates that move the joints carried by the base (with a coordinate map: those with a
+/// non-zero entry in such a joint's row of T), increasing: the motors of a direct-drive closed
+/// chain such as the five-bar, the default actuated coordinates.
+std::vector<int> base_coordinates(const Model& model);
+
 /// Workspace of the closed-chain functions; allocates everything once.
 struct ClosedChainData {
   explicit ClosedChainData(const ClosedChain& chain);
@@ -111,7 +117,8 @@ const VectorXd& loop_acceleration_bias(const ClosedChain& chain, ClosedChainData
 
 /// The configuration q (N) with the actuated coordinates q_act (n_a) that closes every loop:
 /// Newton on phi(q) = 0 over the passive coordinates, from q_guess (N; its actuated entries are
-/// replaced), with a backtracking line search on |phi|_inf. The assembly mode (branch) is the one
+/// replaced), with a backtracking line search on |phi|_inf and one more step once within the
+/// tolerance (to round-off: the result hardly depends on the guess). The assembly mode (branch) is the one
 /// Newton reaches from the guess. Throws std::domain_error at a singular K_p or without
 /// convergence within the options' iterations.
 const VectorXd& solve_positions(const ClosedChain& chain, ClosedChainData& data, const ConstVectorRef& q_act,
