@@ -156,8 +156,11 @@ class ClosedChainRobot:
 
     @q_guess.setter
     def q_guess(self, value: Any) -> None:
-        """(N,) in the tree's coordinate order (tree.joint_names), or a dict {coordinate name: value}
-        (the others 0)."""
+        self._q_guess = self._configuration(value)
+
+    def _configuration(self, value: Any) -> np.ndarray:
+        """A tree configuration (N,) from an array in the order of tree.joint_names, or from a dict
+        {coordinate name: value} (the others 0)."""
         if isinstance(value, dict):
             names = self.tree.joint_names
             unknown = set(value) - set(names)
@@ -167,7 +170,7 @@ class ClosedChainRobot:
         q = np.asarray(value, dtype=float)
         if q.shape != (self.tree_dof,) or not np.all(np.isfinite(q)):
             raise ValueError(f"q_guess must be a finite ({self.tree_dof},) array, got shape {q.shape}")
-        self._q_guess = q
+        return q
 
     def __repr__(self) -> str:
         return (f"ClosedChainRobot(name={self.name!r}, dof={self.dof}, tree_dof={self.tree_dof}, "
@@ -182,7 +185,7 @@ class ClosedChainRobot:
         return single(self._chain, self._data, x, *args)
 
     def _guess(self, q_guess: Any) -> np.ndarray:
-        return self._q_guess if q_guess is None else q_guess
+        return self._q_guess if q_guess is None else self._configuration(q_guess)
 
     # tree configurations
 
