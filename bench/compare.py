@@ -2,10 +2,12 @@
 
 Runs robodyn_bench and pinocchio_bench (built here, against the `pin` wheel) on the same
 URDF files with the same locked joints, input pools and timing: Panda (fingers locked,
-7 dof), UR5 (6 dof) and seeded random chains. Prints one table of median ns/call with the
-ratio robodyn / Pinocchio, then the Python side: a batch through
-`robot.inverse_dynamics` against a Python loop over `pinocchio.rnea`. Writes
-bench/results.json. See bench/README.md.
+7 dof), UR5 (6 dof) and seeded random chains up to 120 joints. Prints one table of median
+ns/call with the ratio robodyn / Pinocchio, the scaling of RNEA, ABA and CRBA with N (ns per
+joint, a PNG plot when matplotlib is installed), the flops of one RNEA call and the GFLOP/s
+reached, then the Python side: single calls of `robot.inverse_dynamics` and `pinocchio.rnea`,
+and a batch through `robot.inverse_dynamics` in one and two threads against a Python loop over
+`pinocchio.rnea`. Writes bench/results.json and bench/scaling.png. See bench/README.md.
 
     python bench/compare.py [--robodyn-bench PATH] [--build-dir DIR] [--rounds 3] ...
 """
@@ -31,10 +33,13 @@ from random_chain import random_urdf  # noqa: E402
 ALGORITHMS = ["rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "forward_dynamics", "jacobian",
               "kinetic_energy", "rk4_step", "rnea_derivatives", "forward_dynamics_derivatives"]
 PANDA_LOCKED = ["panda_finger_joint1", "panda_finger_joint2"]
-CHAINS = [2, 7, 15, 30, 60]
+CHAINS = [2, 7, 15, 30, 60, 90, 120]
+SCALING_ALGORITHMS = ("rnea", "aba", "crba")
 # foundation target: these algorithms on these robots within TARGET_RATIO of Pinocchio
 TARGET_ROBOTS, TARGET_ALGORITHMS, TARGET_RATIO = ("panda", "ur5"), ("rnea", "crba", "aba"), 1.5
-PYTHON_TARGET = 1.2
+# issue 9: a Python batch (100,000 Panda samples) against a Python loop over pinocchio.rnea, by threads
+PYTHON_BATCH_TARGETS = {1: 2.0, 2: 3.5}
+PYTHON_THREADS = (1, 2)
 CHECK_TOLERANCE = 1e-9
 
 
@@ -133,23 +138,26 @@ def build_pinocchio_bench(prefix, build_dir, templates):
 
 # ---- the C++ comparison --------------------------------------------------------------------
 
-def robot_arguments(prefix, build_dir, seed):
-    """The command-line robots shared by both executables (Panda, UR5, random chains), and
-    Panda's URDF."""
+def robot_files(prefix, build_dir, seed):
+    """{name: URDF file} of the robots both executables run: Panda, UR5, the random chains
+    (written into build_dir)."""
     robots = prefix / "share" / "example-robot-data" / "robots"
-    panda = robots / "panda_description" / "urdf" / "panda.urdf"
-    ur5 = robots / "ur_description" / "urdf" / "ur5_robot.urdf"
-    for path in (panda, ur5):
+    files = {"panda": robots / "panda_description" / "urdf" / "panda.urdf",
+             "ur5": robots / "ur_description" / "urdf" / "ur5_robot.urdf"}
+    for path in files.values():
         if not path.is_file():
             sys.exit(f"compare.py: {path} is missing: pip install example-robot-data")
-    args = ["--lock", ",".join(PANDA_LOCKED), f"panda={panda}", f"ur5={ur5}"]
     chains = build_dir / "chains"
     chains.mkdir(parents=True, exist_ok=True)
     for n in CHAINS:
-        path = chains / f"chain{n}_seed{seed}.urdf"
-        path.write_text(random_urdf(n, seed))
-        args.append(f"chain{n}={path}")
-    return args, panda
+        files[f"chain{n}"] = chains / f"chain{n}_seed{seed}.urdf"
+        files[f"chain{n}"].write_text(random_urdf(n, seed))
+    return files
+
+
+def robot_arguments(files):
+    """The command line of both executables for these robots (Panda's fingers locked)."""
+    return ["--lock", ",".join(PANDA_LOCKED)] + [f"{name}={path}" for name, path in files.items()]
 
 
 def run_json(executable, args):
@@ -198,14 +206,146 @@ def print_markdown(rows):
         print(f"| {robot} | {dof} | " + " | ".join(f"{ratio[(robot, a)]:.2f}" for a in ALGORITHMS) + " |")
 
 
+# ---- scaling with N on the random chains ----------------------------------------------------
+
+def scaling_rows(rows):
+    """The rows of SCALING_ALGORITHMS on the chains, by N, with the cost per joint (per N^2 =
+    N x depth for CRBA, whose cost grows with the depth of a serial chain)."""
+    out = []
+    for algorithm in SCALING_ALGORITHMS:
+        for r in sorted((r for r in rows if r["robot"].startswith("chain") and r["algorithm"] == algorithm),
+                        key=lambda r: r["dof"]):
+            unit = r["dof"] ** 2 if algorithm == "crba" else r["dof"]
+            out.append({"algorithm": algorithm, "dof": r["dof"], "robodyn_ns": r["robodyn_ns"],
+                        "pinocchio_ns": r["pinocchio_ns"], "ratio": r["ratio"], "unit": "N^2" if algorithm == "crba"
+                        else "N", "robodyn_ns_per_unit": r["robodyn_ns"] / unit,
+                        "pinocchio_ns_per_unit": r["pinocchio_ns"] / unit})
+    return out
+
+
+def linear_fit(x, y):
+    """Least-squares y = a + b x: (a, b)."""
+    mx, my = statistics.fmean(x), statistics.fmean(y)
+    b = sum((xi - mx) * (yi - my) for xi, yi in zip(x, y)) / sum((xi - mx) ** 2 for xi in x)
+    return my - b * mx, b
+
+
+def print_scaling(scaling):
+    print("\nscaling on the random chains (ns/call, cost per joint or per N^2, ratio robodyn / Pinocchio)")
+    print(f"{'algorithm':<10}{'N':>5}{'robodyn ns':>12}{'per unit':>10}{'Pinocchio ns':>14}{'per unit':>10}"
+          f"{'ratio':>8}")
+    for r in scaling:
+        print(f"{r['algorithm']:<10}{r['dof']:>5}{r['robodyn_ns']:>12.1f}{r['robodyn_ns_per_unit']:>10.2f}"
+              f"{r['pinocchio_ns']:>14.1f}{r['pinocchio_ns_per_unit']:>10.2f}{r['ratio']:>8.2f}  ns/{r['unit']}")
+    for algorithm in SCALING_ALGORITHMS:
+        chain = [r for r in scaling if r["algorithm"] == algorithm]
+        if algorithm != "crba" and len(chain) > 1:
+            fits = [linear_fit([r["dof"] for r in chain], [r[f"{lib}_ns"] for r in chain])
+                    for lib in ("robodyn", "pinocchio")]
+            print(f"  {algorithm}: ns = a + b N fitted over N = {chain[0]['dof']}..{chain[-1]['dof']}: robodyn "
+                  f"b = {fits[0][1]:.1f} ns/joint (a = {fits[0][0]:.0f}), Pinocchio b = {fits[1][1]:.1f} ns/joint "
+                  f"(a = {fits[1][0]:.0f})")
+
+
+def plot_scaling(scaling, path):
+    """ns/call against N for both libraries, one panel per algorithm, as a PNG; None without matplotlib."""
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        return None
+    figure = Figure(figsize=(4.2 * len(SCALING_ALGORITHMS), 3.6))
+    for ax, algorithm in zip(figure.subplots(1, len(SCALING_ALGORITHMS)), SCALING_ALGORITHMS):
+        chain = [r for r in scaling if r["algorithm"] == algorithm]
+        N = [r["dof"] for r in chain]
+        ax.plot(N, [r["robodyn_ns"] / 1e3 for r in chain], "o-", label="robodyn")
+        ax.plot(N, [r["pinocchio_ns"] / 1e3 for r in chain], "s--", label="Pinocchio")
+        ax.set(title=f"{algorithm}, random chains", xlabel="N (joints)", ylabel="us / call")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    return path
+
+
+# ---- flops of one RNEA call -----------------------------------------------------------------
+
+# Floating-point operations (one per multiplication or addition; sin and cos not counted) that
+# robodyn's rnea executes per body of a tree without coordinate map, motors or friction, operation
+# by operation as written in cpp/src/rnea.cpp (newton_euler), joint.hpp and spatial.hpp; see
+# bench/README.md. Update it when those change.
+RNEA_FLOPS = {
+    "joint_transform": {"revolute": 18, "prismatic": 6},  # rows c E0 + s E1, c E1 - s E0 | r + q E2
+    "cross_joint": {"revolute": 10, "prismatic": 8},      # v x S qd (4 | 2 products), a += it (6)
+    "joint_terms": 2,                                     # v[k] += qd, a[k] += qdd
+    "apply": 42,                                          # X m: E w 15, r x w 9, vo - (r x w) 3, E (.) 15
+    "inertia_times": 42,                                  # I m: I w + h x vo 27, m vo - h x w 15
+    "cross_force": 30,                                    # v x* f: w x n + vo x f 21, w x f 9
+    "vector_add": 6,
+}
+
+
+def rnea_flops(parents, joint_types):
+    """Flops of one rnea call: per body, the joint transform, a = X a_parent (a = X a0 at a root),
+    v = X v_parent below a root, the joint terms, f = I a + v x* (I v); backward, below a root,
+    f_parent += X^T f (X^T costs as X)."""
+    F = RNEA_FLOPS
+    total = 0
+    for parent, kind in zip(parents, joint_types):
+        total += (F["joint_transform"][kind] + F["apply"] + F["cross_joint"][kind] + F["joint_terms"]
+                  + 2 * F["inertia_times"] + F["cross_force"] + F["vector_add"])
+        if parent >= 0:
+            total += 2 * F["apply"] + F["vector_add"]  # v = X v_parent; f_parent += X^T f
+    return total
+
+
+def flop_rows(rows, files, clock_ghz):
+    """Flops per rnea call of each robot, and the GFLOP/s (and flops per cycle) its median time reaches."""
+    import robodyn
+
+    out = []
+    for r in (r for r in rows if r["algorithm"] == "rnea"):
+        locked = PANDA_LOCKED if r["robot"] == "panda" else ()
+        robot = robodyn.Robot.from_urdf(files[r["robot"]], locked_joints=locked, friction=False)
+        parents = robot._model.__getstate__()["parent"]  # the tree's parent indices (the pickled state holds them)
+        types = [t.name.lower() for t in robot._model.joint_types]
+        flops = rnea_flops(parents, types)
+        gflops = flops / r["robodyn_ns"]
+        out.append({"robot": r["robot"], "dof": r["dof"], "flops": flops, "flops_per_joint": flops / r["dof"],
+                    "sincos": types.count("revolute"), "robodyn_ns": r["robodyn_ns"], "gflops": gflops,
+                    "flops_per_cycle": gflops / clock_ghz if clock_ghz else None})
+    return out
+
+
+def print_flops(flops, clock_ghz):
+    print(f"\nflops of one rnea call (multiplications and additions as executed; sin/cos apart), "
+          f"clock {clock_ghz or float('nan'):.2f} GHz")
+    print(f"{'robot':<9}{'dof':>4}{'flops':>8}{'per joint':>11}{'sin+cos':>9}{'ns':>9}{'GFLOP/s':>9}"
+          f"{'flops/cycle':>13}")
+    for f in flops:
+        per_cycle = f"{f['flops_per_cycle']:.2f}" if f["flops_per_cycle"] else "-"
+        print(f"{f['robot']:<9}{f['dof']:>4}{f['flops']:>8}{f['flops_per_joint']:>11.0f}{f['sincos']:>9}"
+              f"{f['robodyn_ns']:>9.1f}{f['gflops']:>9.2f}{per_cycle:>13}")
+
+
 # ---- the Python comparison -----------------------------------------------------------------
 
 def median_seconds(function, repeat, number=1):
     return statistics.median(timeit.repeat(function, repeat=repeat, number=number)) / number
 
 
+def paired_medians(f, g, repeat, number):
+    """Medians of `repeat` timings of f and of g (seconds per call), taken in turns so that both
+    meet the same load on the machine."""
+    tf, tg = [], []
+    for _ in range(repeat):
+        tf.append(timeit.timeit(f, number=number) / number)
+        tg.append(timeit.timeit(g, number=number) / number)
+    return statistics.median(tf), statistics.median(tg)
+
+
 def compare_python(panda, batch, seed):
-    """robot.inverse_dynamics on a (batch, 7) array against a Python loop over pinocchio.rnea."""
+    """Single calls of robot.inverse_dynamics and pinocchio.rnea; robot.inverse_dynamics on a
+    (batch, 7) array in PYTHON_THREADS threads against a Python loop over pinocchio.rnea."""
     import numpy as np
     import pinocchio as pin
     import robodyn
@@ -225,28 +365,40 @@ def compare_python(panda, batch, seed):
             TAU[k] = pin.rnea(model, data, Q[k], QD[k], QDD[k])
 
     loop()
-    error = float(np.max(np.abs(robot.inverse_dynamics(Q, QD, QDD) - TAU)))
-    batch_s = median_seconds(lambda: robot.inverse_dynamics(Q, QD, QDD), repeat=15)
+    one_thread = robot.inverse_dynamics(Q, QD, QDD, threads=1)
+    error = float(np.max(np.abs(one_thread - TAU)))
+    identical = all(np.array_equal(robot.inverse_dynamics(Q, QD, QDD, threads=n), one_thread) for n in PYTHON_THREADS)
+    batch_s = {n: median_seconds(lambda: robot.inverse_dynamics(Q, QD, QDD, threads=n), repeat=15)
+               for n in PYTHON_THREADS}
     loop_s = median_seconds(loop, repeat=5)
     q, qd, qdd = Q[0], QD[0], QDD[0]
-    single_robodyn = median_seconds(lambda: robot.inverse_dynamics(q, qd, qdd), repeat=7, number=20000)
-    single_pinocchio = median_seconds(lambda: pin.rnea(model, data, q, qd, qdd), repeat=7, number=20000)
+    single_robodyn, single_pinocchio = paired_medians(lambda: robot.inverse_dynamics(q, qd, qdd),
+                                                      lambda: pin.rnea(model, data, q, qd, qdd), 15, 20000)
     return {"robot": "panda", "dof": model.nv, "batch": batch, "max_abs_difference": error,
-            "robodyn_batch_s": batch_s, "pinocchio_loop_s": loop_s, "speedup": loop_s / batch_s,
-            "robodyn_single_us": single_robodyn * 1e6, "pinocchio_single_us": single_pinocchio * 1e6}
+            "threads_identical": identical, "pinocchio_loop_s": loop_s,
+            "robodyn_batch_s": batch_s[1], "speedup": loop_s / batch_s[1],
+            "threads": {str(n): {"robodyn_batch_s": batch_s[n], "speedup": loop_s / batch_s[n],
+                                 "target": PYTHON_BATCH_TARGETS[n]} for n in PYTHON_THREADS},
+            "robodyn_single_us": single_robodyn * 1e6, "pinocchio_single_us": single_pinocchio * 1e6,
+            "single_ratio": single_robodyn / single_pinocchio}
 
 
 def print_python(p):
-    print(f"\nPython, {p['robot']} ({p['dof']} dof), a batch of {p['batch']} samples:")
-    print(f"  robot.inverse_dynamics(Q, QD, QDD)   {p['robodyn_batch_s'] * 1e3:9.2f} ms"
-          f"  ({p['robodyn_batch_s'] / p['batch'] * 1e9:7.1f} ns/sample)")
-    print(f"  loop over pinocchio.rnea             {p['pinocchio_loop_s'] * 1e3:9.2f} ms"
+    verdict = "met" if p["single_ratio"] <= 1.0 else "missed"
+    print(f"\nPython, {p['robot']} ({p['dof']} dof), a single call (median of 15 x 20000, in turns):")
+    print(f"  robot.inverse_dynamics(q, qd, qdd)  {p['robodyn_single_us']:6.3f} us")
+    print(f"  pinocchio.rnea(model, data, ...)    {p['pinocchio_single_us']:6.3f} us")
+    print(f"  ratio {p['single_ratio']:.2f} (target <= 1: {verdict})")
+    print(f"\nPython, {p['robot']}, a batch of {p['batch']} samples:")
+    print(f"  loop over pinocchio.rnea                        {p['pinocchio_loop_s'] * 1e3:9.2f} ms"
           f"  ({p['pinocchio_loop_s'] / p['batch'] * 1e9:7.1f} ns/sample)")
-    verdict = "met" if p["speedup"] >= PYTHON_TARGET else "missed"
-    print(f"  speed-up {p['speedup']:.2f}x (target >= {PYTHON_TARGET}x: {verdict}); "
-          f"largest |difference| {p['max_abs_difference']:.1e}")
-    print(f"  single call: robot.inverse_dynamics {p['robodyn_single_us']:.2f} us, "
-          f"pinocchio.rnea {p['pinocchio_single_us']:.2f} us")
+    for n, t in p["threads"].items():
+        verdict = "met" if t["speedup"] >= t["target"] else "missed"
+        print(f"  robot.inverse_dynamics(Q, QD, QDD, threads={n})  {t['robodyn_batch_s'] * 1e3:9.2f} ms"
+              f"  ({t['robodyn_batch_s'] / p['batch'] * 1e9:7.1f} ns/sample)  speed-up {t['speedup']:.2f}x "
+              f"(target >= {t['target']}x: {verdict})")
+    print(f"  largest |difference| to Pinocchio {p['max_abs_difference']:.1e}; threads give identical bits: "
+          f"{p['threads_identical']}")
 
 
 # ---- the machine and the report ------------------------------------------------------------
@@ -258,8 +410,15 @@ def machine():
                    if line.startswith("MemTotal")), None) if Path("/proc/meminfo").exists() else None
     compiler = subprocess.run([os.environ.get("CXX", "g++"), "--version"], capture_output=True, text=True).stdout
     return {"cpu": cpu, "cores": os.cpu_count(), "memory_gib": round(memory, 1) if memory else None,
-            "system": platform.platform(), "compiler": compiler.splitlines()[0] if compiler else "",
-            "python": platform.python_version()}
+            "clock_ghz": clock_ghz(), "system": platform.platform(),
+            "compiler": compiler.splitlines()[0] if compiler else "", "python": platform.python_version()}
+
+
+def clock_ghz():
+    """The nominal clock of the first CPU (/proc/cpuinfo "cpu MHz"), None when unknown."""
+    cpuinfo = Path("/proc/cpuinfo")
+    lines = cpuinfo.read_text().splitlines() if cpuinfo.exists() else []
+    return next((float(line.split(":", 1)[1]) / 1e3 for line in lines if line.startswith("cpu MHz")), None)
 
 
 def main():
@@ -275,7 +434,7 @@ def main():
     parser.add_argument("--reps", type=int, default=200, help="timed samples per row and run")
     parser.add_argument("--rounds", type=int, default=3, help="alternating runs of both; the fastest median wins")
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--batch", type=int, default=10000, help="samples in the Python batch")
+    parser.add_argument("--batch", type=int, default=100000, help="samples in the Python batch")
     parser.add_argument("--no-python", action="store_true", help="skip the Python comparison")
     parser.add_argument("--markdown", action="store_true", help="also print the ratio table as Markdown")
     parser.add_argument("--output", default=str(BENCH / "results.json"))
@@ -285,8 +444,8 @@ def main():
     build_dir = Path(args.build_dir).resolve()
     ours = robodyn_bench(args.robodyn_bench)
     theirs, build = build_pinocchio_bench(prefix, build_dir, args.pinocchio_templates)
-    robots, panda = robot_arguments(prefix, build_dir, args.seed)
-    rows = compare_cpp(ours, theirs, robots, args.reps, args.rounds, args.seed)
+    files = robot_files(prefix, build_dir, args.seed)
+    rows = compare_cpp(ours, theirs, robot_arguments(files), args.reps, args.rounds, args.seed)
 
     print(f"\nmedian ns/call, fastest of {args.rounds} rounds; ratio = robodyn / Pinocchio (< 1: robodyn faster)")
     print_cpp(rows)
@@ -300,20 +459,27 @@ def main():
         print_markdown(rows)
     print(f"\npinocchio_bench ({build['templates']} templates): compiled in {build['compile_s']} s, "
           f"peak memory {build['peak_rss_mib']} MiB{' (cached build)' if build['cached'] else ''}")
+    scaling = scaling_rows(rows)
+    print_scaling(scaling)
+    plot = plot_scaling(scaling, Path(args.output).with_name("scaling.png"))
+    print(f"\nwrote {plot}" if plot else "\nno scaling plot: matplotlib is not installed")
 
-    python = None
-    if not args.no_python:
-        try:
-            import robodyn  # noqa: F401
-        except ImportError:
-            print("\nPython comparison skipped: robodyn is not importable")
-        else:
-            python = compare_python(panda, args.batch, args.seed)
+    python = flops = None
+    try:
+        import robodyn  # noqa: F401
+    except ImportError:
+        print("\nflops and Python comparison skipped: robodyn is not importable")
+    else:
+        flops = flop_rows(rows, files, clock_ghz())
+        print_flops(flops, clock_ghz())
+        if not args.no_python:
+            python = compare_python(files["panda"], args.batch, args.seed)
             print_python(python)
 
     results = {"machine": machine(), "settings": {"reps": args.reps, "rounds": args.rounds, "seed": args.seed,
                                                    "robodyn_bench": str(ours), "pinocchio_bench": str(theirs)},
-               "pinocchio_build": {k: v for k, v in build.items() if k != "key"}, "cpp": rows, "python": python}
+               "pinocchio_build": {k: v for k, v in build.items() if k != "key"}, "cpp": rows, "scaling": scaling,
+               "rnea_flops": flops, "python": python}
     Path(args.output).write_text(json.dumps(results, indent=1) + "\n")
     print(f"\nwrote {args.output}")
 
