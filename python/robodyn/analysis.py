@@ -566,7 +566,8 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
       q_min,j) (Markov), 0 when M does not depend on q_j (coupling_structure); S = Mdot/2 + (X -
       X^T)/2 with the columns X e_j = dM/dq_j qd gives ||S|| <= 1.5 sqrt(sum_j D_j^2) ||qd||:
       c4 (c5 = 0). With free coordinates Markov's bound does not apply: c4 = c5 = inf;
-    - M + B_m >= B_m: c0 = lambda_min(B_m) (0 without motors).
+    - c0: the larger of lambda_min(B_m) (M + B_m >= B_m; 0 without motors) and, without free
+      coordinates, a branch and bound over the box with the derivative bounds D_j (_certified_k0).
 
     A coordinate map (rotor bodies, couplings of tree joints) breaks the per-joint argument:
     then c1..c7 = inf.
@@ -594,7 +595,36 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
                         for k in range(robot.dof)])
     with np.errstate(divide="ignore"):
         D = np.where(depends, np.where(revolute, 2.0 * c1r, 8.0 * c1r / (hi - lo)), 0.0)
+    c["k0"] = max(c["k0"], _certified_k0(robot, lo, hi, D))
     return c | {"k4": 1.5 * float(np.linalg.norm(D)), "k5": 0.0}
+
+
+def _certified_k0(robot: Robot, lo: np.ndarray, hi: np.ndarray, D: np.ndarray, budget: int = 20000,
+                  batch: int = 256) -> float:
+    """A lower bound of min lambda_min(M) over the box by branch and bound: on a cell of centre q
+    and half-widths w, lambda_min(M) >= lambda_min(M(q)) - sum_j D_j w_j (Weyl's inequality, with
+    ||dM/dq_j|| <= D_j). The `batch` worst cells are halved along their largest D_j w_j, until
+    `budget` evaluations are spent; the bound is the worst cell's (0 if that is negative)."""
+    centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo) * (D > 0)
+    lam = np.linalg.eigvalsh(robot.mass_matrix(centre[None]))[:, 0]
+    cells_q, cells_w, cells_b = centre[None], half[None], lam - half @ D
+    spent = 1
+    while spent < budget and cells_b.min() < lam.min():
+        worst = np.argsort(cells_b)[:batch]
+        q, w = cells_q[worst], cells_w[worst].copy()
+        j = np.argmax(w * D, axis=1)
+        w[np.arange(len(j)), j] *= 0.5
+        step = np.zeros_like(w)
+        step[np.arange(len(j)), j] = w[np.arange(len(j)), j]
+        children_q, children_w = np.concatenate([q - step, q + step]), np.concatenate([w, w])
+        children_lam = np.linalg.eigvalsh(robot.mass_matrix(children_q))[:, 0]
+        keep = np.setdiff1d(np.arange(len(cells_b)), worst)
+        cells_q = np.concatenate([cells_q[keep], children_q])
+        cells_w = np.concatenate([cells_w[keep], children_w])
+        cells_b = np.concatenate([cells_b[keep], children_lam - children_w @ D])
+        lam = np.concatenate([lam, children_lam])
+        spent += len(children_q)
+    return max(float(cells_b.min()), 0.0)
 
 
 # ---- the parallelogram arm (lecture, closed kinematic chains) ----

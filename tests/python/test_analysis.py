@@ -247,6 +247,8 @@ def test_2r_bounds_match_the_closed_forms():
     x, y = np.cos(t), np.sin(t)
     S = a2 * np.array([[-y, -(x + y)], [x, np.zeros_like(x)]]).transpose(2, 0, 1)
     np.testing.assert_allclose(b.k4.estimate, np.linalg.norm(S, 2, axis=(1, 2)).max(), rtol=1e-6)
+    # the branch and bound certifies k0 from below, close to the true minimum
+    assert eig[:, 0].min() * 0.99 <= b.k0.certified <= eig[:, 0].min()
     assert b.k2.estimate == b.k3.estimate == b.k5.estimate == b.k7.estimate == 0.0
     assert b.k2.certified == b.k3.certified == b.k5.certified == b.k7.certified == 0.0
     assert_ordered(b)
@@ -295,7 +297,7 @@ def test_motors_raise_the_lower_bound():
     robot = rd.models.planar_2r()
     robot.set_motors(1e-4, 50.0)  # B_m = 0.25 I
     b = analysis.dynamic_bounds(robot)
-    np.testing.assert_allclose(b.k0.certified, 0.25, rtol=1e-12)
+    assert 0.25 <= b.k0.certified <= b.k0.estimate
     assert_ordered(b)
 
 
