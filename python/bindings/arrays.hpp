@@ -136,12 +136,22 @@ py::array_t<double> to_array(const Eigen::MatrixBase<Derived>& x, bool vector = 
   return out;
 }
 
+/// True for complex input (a complex scalar, array or nested sequence), whose imaginary part a
+/// cast to float64 would drop.
+inline bool is_complex(py::handle src) {
+  if (PyComplex_Check(src.ptr())) return true;
+  if (py::isinstance<py::array>(src)) return py::reinterpret_borrow<py::array>(src).dtype().kind() == 'c';
+  const py::array discovered = py::array::ensure(src);
+  return discovered && discovered.dtype().kind() == 'c';
+}
+
 }  // namespace robodyn::python
 
 namespace pybind11::detail {
 
 /// Array arguments: a float64 C-contiguous NumPy array is borrowed as it is (the fast path of
-/// single calls); anything else is converted by NumPy.
+/// single calls); anything else is converted by NumPy, except complex input, refused with
+/// ValueError instead of being cast to its real part.
 template <>
 class type_caster<robodyn::python::Array> {
  public:
@@ -151,6 +161,9 @@ class type_caster<robodyn::python::Array> {
       value = reinterpret_borrow<Array>(src);
       return true;
     }
+    if (robodyn::python::is_complex(src))
+      throw value_error("complex input where real numbers are expected (the imaginary part would be lost): "
+                        "pass its real part explicitly");
     if (!convert) return false;
     value = Array::ensure(src);
     return static_cast<bool>(value);

@@ -20,6 +20,7 @@ from typing import Any, Optional, Sequence
 import numpy as np
 
 from . import _core
+from ._arrays import real_array, require_finite, samples
 from .robot import Robot
 
 __all__ = ["ClosedChainRobot"]
@@ -184,6 +185,10 @@ class ClosedChainRobot:
             return batch(self._chain, x, *args)
         return single(self._chain, self._data, x, *args)
 
+    def _rest(self, q_act: Any) -> np.ndarray:
+        """Zero velocities (n_a,) or (T, n_a) for q_act: of the right size, so that errors name q_act."""
+        return np.zeros((len(q_act), self.dof) if np.ndim(q_act) == 2 else self.dof)
+
     def _guess(self, q_guess: Any) -> np.ndarray:
         return self._q_guess if q_guess is None else self._configuration(q_guess)
 
@@ -196,8 +201,11 @@ class ClosedChainRobot:
     def loop_error(self, x: Any) -> Any:
         """max |phi| of a tree configuration q (N,) or state x (2N,), or of each row of (T, N) or
         (T, 2N) (a simulation's res.x): a float or (T,)."""
-        q = np.asarray(x, dtype=float)[..., :self.tree_dof]
-        return np.abs(self.loop_residual(q)).max(axis=-1)
+        x, N = real_array(x, "x"), self.tree_dof
+        if x.ndim not in (1, 2) or x.shape[-1] not in (N, 2 * N):
+            raise ValueError(f"x has shape {x.shape}, expected ({N},) or ({2 * N},), or (T, {N}) or (T, {2 * N})")
+        require_finite(x, "x")
+        return np.abs(self.loop_residual(x[..., :N])).max(axis=-1)
 
     def loop_jacobian(self, q: Any) -> np.ndarray:
         """K(q) = dphi/dq: (m, N) or (T, m, N)."""
@@ -222,7 +230,7 @@ class ClosedChainRobot:
 
     def energy(self, x: Any) -> Any:
         """Kinetic + potential energy of tree states x = [q, qd]: (2N,) -> float, (T, 2N) -> (T,)."""
-        x = np.asarray(x, dtype=float)
+        x = samples(x, "x", 2 * self.tree_dof)
         q, qd = x[..., :self.tree_dof], x[..., self.tree_dof:]
         return self.tree.kinetic_energy(q, qd) + self.tree.potential_energy(q)
 
@@ -235,12 +243,12 @@ class ClosedChainRobot:
     def state(self, q_act: Any, qd_act: Any = None, q_guess: Any = None) -> np.ndarray:
         """The closed tree state x = [q, W qd_act] (2N,) or (T, 2N): an initial state for simulate
         (qd_act default zero)."""
-        qd_act = np.zeros(np.shape(q_act)) if qd_act is None else qd_act
+        qd_act = self._rest(q_act) if qd_act is None else qd_act
         return self._evaluate(_core.assemble, _core.assemble_batch, q_act, qd_act, self._guess(q_guess))
 
     def actuated_state(self, x: Any) -> np.ndarray:
         """[q_a, qd_a] (2 n_a,) or (T, 2 n_a) of tree states x (2N,) or (T, 2N)."""
-        x = np.asarray(x, dtype=float)
+        x = samples(x, "x", 2 * self.tree_dof)
         a = np.array(self.actuated)
         return np.concatenate([x[..., a], x[..., self.tree_dof + a]], axis=-1)
 
@@ -261,12 +269,12 @@ class ClosedChainRobot:
 
     def gravity_torque(self, q_act: Any, q_guess: Any = None) -> np.ndarray:
         """g_a = W^T g (n_a,) or (T, n_a): the actuator torques that hold the mechanism at rest."""
-        zero = np.zeros(np.shape(q_act))
+        zero = self._rest(q_act)
         return self.inverse_dynamics(q_act, zero, zero, q_guess)
 
     def coriolis(self, q_act: Any, qd_act: Any, q_guess: Any = None) -> np.ndarray:
         """c_a = W^T (c + M Wdot qd_a) (n_a,) or (T, n_a), quadratic in qd_a (friction-free robots)."""
-        zero = np.zeros(np.shape(q_act))
+        zero = self._rest(q_act)
         return (self.inverse_dynamics(q_act, qd_act, zero, q_guess)
                 - self.inverse_dynamics(q_act, zero, zero, q_guess))
 

@@ -21,6 +21,7 @@ from typing import Any, Callable, NamedTuple, Optional
 import numpy as np
 
 from . import _core
+from ._arrays import real_array, require_finite
 from .robot import Robot
 
 __all__ = ["ElasticJointRobot", "Equilibrium", "with_rotor_bodies"]
@@ -30,7 +31,7 @@ _MODELS = ("reduced", "complete")
 
 def _per_joint(name: str, value: Any, n: int) -> np.ndarray:
     """`value` as a float array of n entries; a scalar is repeated."""
-    v = np.asarray(value, dtype=float)
+    v = real_array(value, name)
     if v.ndim == 0:
         return np.full(n, float(v))
     if v.shape != (n,):
@@ -40,7 +41,7 @@ def _per_joint(name: str, value: Any, n: int) -> np.ndarray:
 
 def _configuration(name: str, value: Any, n: int) -> np.ndarray:
     """`value` as a finite (n,) float array."""
-    v = np.asarray(value, dtype=float)
+    v = real_array(value, name)
     if v.shape != (n,):
         raise ValueError(f"{name} has shape {v.shape}, expected ({n},)")
     if not np.all(np.isfinite(v)):
@@ -281,15 +282,17 @@ class ElasticJointRobot:
         A batch x (T, 4N) (and tau (T, N)) gives (T, 4N, 4N) and (T, 4N, N) in one C++ call.
         """
         N = self.dof
-        x = np.asarray(x, dtype=float)
+        x = real_array(x, "x")
         if x.ndim not in (1, 2) or x.shape[-1] != 4 * N:
             raise ValueError(f"x has shape {x.shape}, expected ({4 * N},) or (T, {4 * N})")
+        require_finite(x, "x")
         z, zd = x[..., : 2 * N], x[..., 2 * N:]
         if tau is None:
             tau = self.stiffness * (z[..., N:] - z[..., :N])
-        tau = np.asarray(tau, dtype=float)
+        tau = real_array(tau, "tau")
         if tau.shape != x.shape[:-1] + (N,):
             raise ValueError(f"tau has shape {tau.shape}, expected {x.shape[:-1] + (N,)}")
+        require_finite(tau, "tau")
         Ks, Ds = self._coupling(self.stiffness), self._coupling(self.damping)
         # the generalized force on (q, theta): springs, dampers and the motor torques
         u = -z @ Ks.T - zd @ Ds.T

@@ -17,6 +17,7 @@ import numpy as np
 
 from . import _core
 from . import parallel as _parallel
+from ._arrays import real_array
 from . import task_space as _task_space
 
 _JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic}
@@ -323,7 +324,7 @@ class Robot:
 
     def _per_joint(self, value: Any, name: str) -> np.ndarray:
         """`value` as a finite (N,) float array; a scalar is repeated."""
-        v = np.asarray(value, dtype=float)
+        v = real_array(value, name)
         if v.ndim == 0:
             v = np.full(self.dof, float(v))
         if v.shape != (self.dof,):
@@ -334,7 +335,7 @@ class Robot:
 
     def _torques(self, tau: Any, name: str) -> np.ndarray:
         """`tau` as a finite (N,) or (T, N) float array."""
-        t = np.asarray(tau, dtype=float)
+        t = real_array(tau, name)
         if t.ndim not in (1, 2) or t.shape[-1] != self.dof:
             raise ValueError(f"{name} has shape {t.shape}, expected ({self.dof},) or (T, {self.dof})")
         if not np.all(np.isfinite(t)):
@@ -369,7 +370,7 @@ class Robot:
 
         rotor_inertia: I_m per motor (scalar or (N,)); None keeps those of set_motors.
         """
-        G = np.asarray(Gamma, dtype=float)
+        G = real_array(Gamma, "Gamma")
         if G.shape != (self.dof, self.dof):
             raise ValueError(f"Gamma has shape {G.shape}, expected ({self.dof}, {self.dof})")
         if rotor_inertia is None and not self._model.has_motors:
@@ -762,9 +763,9 @@ class Robot:
         """(q, qd, qdd) as arrays; qd and qdd both omitted: zero (an equilibrium)."""
         if (qd is None) != (qdd is None):
             raise ValueError(f"{where}: give both qd and qdd (a trajectory sample) or neither (an equilibrium)")
-        q = np.asarray(q, dtype=float)
+        q = real_array(q, "q")
         if qd is None:
-            qd = qdd = np.zeros_like(q)
+            qd = qdd = np.zeros((len(q), self.dof) if q.ndim == 2 else self.dof)  # valid: errors name q
         return q, qd, qdd
 
     def linearize(self, q: Any, qd: Any = None, qdd: Any = None) -> tuple:

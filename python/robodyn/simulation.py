@@ -16,6 +16,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from . import _core, control as _control
+from ._arrays import real_array
 from .closed_chain import ClosedChainRobot
 from .elastic import ElasticJointRobot
 from .robot import Robot
@@ -90,7 +91,7 @@ def _initial_state(system: Any, x0: Any, form: str) -> np.ndarray:
     nx, nz = _state_size(system)
     if form == "momentum" and (nz or isinstance(system, ElasticJointRobot)):
         raise ValueError("form 'momentum' applies to rigid robots without LuGre friction (it has no bristle states)")
-    x = np.asarray(x0, dtype=float)
+    x = real_array(x0, "x0")
     if isinstance(system, ClosedChainRobot) and form == "momentum":
         raise ValueError("form 'momentum' applies to rigid robots, not to a ClosedChainRobot")
     if isinstance(system, ClosedChainRobot) and x.shape == (2 * system.dof,):
@@ -112,7 +113,7 @@ def _positive(name: str, value: Any) -> float:
 
 def _output_times(t_final: float, dt: Optional[float], t_eval: Any) -> np.ndarray:
     if t_eval is not None:
-        t = np.asarray(t_eval, dtype=float)
+        t = real_array(t_eval, "t_eval")
         if t.ndim != 1 or t.size == 0 or np.any(np.diff(t) <= 0) or t[0] < 0 or t[-1] > t_final:
             raise ValueError("t_eval must be a non-empty increasing (T,) array within [0, t_final]")
         return t
@@ -200,6 +201,13 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
         dt = _positive("dt", dt)
     elif method == "rk4":
         raise ValueError("method 'rk4' needs dt")
+    max_steps = int(max_steps)
+    if not 1 <= max_steps <= 2**62:
+        raise ValueError(f"max_steps must be a positive integer, got {max_steps}")
+    # rk4 takes t_final / dt steps, rk45 at least one per output: refuse a run that cannot end in budget
+    if dt is not None and t_final / dt > max_steps:
+        raise ValueError(f"dt = {dt} needs {t_final / dt:.3g} steps or outputs to reach t_final = {t_final}, more "
+                         f"than max_steps = {max_steps}: take a larger dt or raise max_steps")
     x = _initial_state(system, x0, form)
     times = _output_times(t_final, dt, t_eval)
     controller = _controller(system, control, t_final)
@@ -208,7 +216,7 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
         robot = system.rigid if isinstance(system, ElasticJointRobot) else system
         effort = robot.limits.effort
     step_bound = math.inf if max_step is None else _positive("max_step", max_step)
-    settings = (method, dt or 0.0, float(rtol), float(atol), step_bound, int(max_steps))
+    settings = (method, dt or 0.0, float(rtol), float(atol), step_bound, max_steps)
     progress = _progress(controller)
     try:
         if isinstance(system, ElasticJointRobot):

@@ -28,6 +28,8 @@ from typing import TYPE_CHECKING, Any, Callable, Iterator, Optional, Sequence, U
 
 import numpy as np
 
+from ._arrays import real_array
+
 if TYPE_CHECKING:
     from .robot import Robot
 
@@ -121,7 +123,7 @@ def task_space(robot: Robot, q: Any, qd: Any, frame: Optional[str] = None, rows:
     if not (np.isfinite(damping) and damping >= 0.0):
         raise ValueError(f"damping must be finite and >= 0, got {damping}")
     frame = robot.end_effector if frame is None else frame
-    q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+    q, qd = real_array(q, "q"), real_array(qd, "qd")
     if q.shape != qd.shape:
         raise ValueError(f"qd has shape {qd.shape}, expected the shape of q {q.shape}")
     J = robot.jacobian(q, frame)[..., selected, :]
@@ -203,7 +205,7 @@ def coordinate_change(robot: Robot, f: Callable, q: Any, qd: Any, jdot: Optional
     raises ValueError when f is not. A condition number of J M^-1 J^T (= M_p^-1) above
     max_condition raises ValueError (a singular J). Redundant or partial tasks: task_space.
     """
-    q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+    q, qd = real_array(q, "q"), real_array(qd, "qd")
     N = robot.dof
     for name, x in (("q", q), ("qd", qd)):
         if x.shape != (N,):
