@@ -18,6 +18,8 @@ from typing import Any, NamedTuple, Optional
 
 import numpy as np
 
+from ._arrays import real_array
+
 __all__ = ["ActiveConstraint", "active_constraint", "minimum_factor", "scaled_torque"]
 
 
@@ -36,7 +38,7 @@ class ActiveConstraint(NamedTuple):
 
 def _torques(tau: Any, g: Any) -> tuple:
     """tau and g as (T, N) float arrays of equal shape."""
-    tau_arr, g_arr = np.asarray(tau, dtype=float), np.asarray(g, dtype=float)
+    tau_arr, g_arr = real_array(tau, "tau"), real_array(g, "g")
     if tau_arr.ndim not in (1, 2):
         raise ValueError(f"tau has shape {tau_arr.shape}, expected (N,) or (T, N)")
     if g_arr.shape != tau_arr.shape:
@@ -48,11 +50,11 @@ def _torques(tau: Any, g: Any) -> tuple:
 
 def _limits(tau_max: Any, tau_min: Any, n: int) -> tuple:
     """tau_max and tau_min as (N,) arrays; tau_min defaults to -tau_max."""
-    upper = np.asarray(tau_max, dtype=float)
+    upper = real_array(tau_max, "tau_max")
     upper = np.full(n, float(upper)) if upper.ndim == 0 else upper
     if upper.shape != (n,) or np.any(np.isnan(upper)):
         raise ValueError(f"tau_max must be a number or ({n},), got {tau_max}")
-    lower = -upper if tau_min is None else np.asarray(tau_min, dtype=float)
+    lower = -upper if tau_min is None else real_array(tau_min, "tau_min")
     lower = np.full(n, float(lower)) if lower.ndim == 0 else lower
     if lower.shape != (n,) or np.any(np.isnan(lower)):
         raise ValueError(f"tau_min must be a number or ({n},), got {tau_min}")

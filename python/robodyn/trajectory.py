@@ -15,13 +15,15 @@ from typing import Any, Optional
 
 import numpy as np
 
+from ._arrays import real_array, require_finite
+
 __all__ = ["Trajectory", "PolynomialTrajectory", "TrapezoidalTrajectory", "PiecewiseCubicTrajectory",
            "ScaledTrajectory", "cubic", "quintic", "trapezoidal", "piecewise_cubic"]
 
 
 def _configuration(value: Any, name: str, n: Optional[int] = None) -> np.ndarray:
     """`value` as a finite (N,) float array."""
-    v = np.atleast_1d(np.asarray(value, dtype=float))
+    v = np.atleast_1d(real_array(value, name))
     if v.ndim != 1 or (n is not None and v.shape != (n,)):
         raise ValueError(f"{name} has shape {np.shape(value)}, expected ({n if n is not None else 'N'},)")
     if not np.all(np.isfinite(v)):
@@ -37,7 +39,7 @@ def _positive(value: Any, name: str) -> float:
 
 
 def _per_joint_positive(value: Any, name: str, n: int) -> np.ndarray:
-    v = np.asarray(value, dtype=float)
+    v = real_array(value, name)
     v = np.full(n, float(v)) if v.ndim == 0 else v
     if v.shape != (n,):
         raise ValueError(f"{name} has shape {v.shape}, expected a scalar or ({n},)")
@@ -60,7 +62,7 @@ class Trajectory:
 
     def sample(self, t: Any) -> tuple:
         """(q, qd, qdd) at t: (N,) each for a scalar t, (T, N) each for t of shape (T,)."""
-        t_arr = np.asarray(t, dtype=float)
+        t_arr = real_array(t, "t")
         if t_arr.ndim > 1 or not np.all(np.isfinite(t_arr)):
             raise ValueError(f"t must be a finite scalar or (T,) array, got shape {t_arr.shape}")
         ts = np.atleast_1d(t_arr)
@@ -203,9 +205,21 @@ class PiecewiseCubicTrajectory(Trajectory):
     and integrate it exactly (the motion of robodyn.optimal)."""
 
     def __init__(self, t: Any, q: Any, qd: Any, qdd_start: Any, qdd_end: Any) -> None:
-        self.breakpoints = np.asarray(t, dtype=float)
-        self.nodes_q, self.nodes_qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
-        self.qdd_start, self.qdd_end = np.asarray(qdd_start, dtype=float), np.asarray(qdd_end, dtype=float)
+        self.breakpoints = real_array(t, "t")
+        require_finite(self.breakpoints, "t")
+        if self.breakpoints.ndim != 1 or self.breakpoints.size < 2 or np.any(np.diff(self.breakpoints) <= 0.0):
+            raise ValueError(f"t must be (K + 1,) strictly increasing times, K >= 1, got shape {self.breakpoints.shape}")
+        K = self.breakpoints.size - 1
+        nodes = {name: real_array(v, name) for name, v in
+                 (("q", q), ("qd", qd), ("qdd_start", qdd_start), ("qdd_end", qdd_end))}
+        N = nodes["q"].shape[-1] if nodes["q"].ndim == 2 else "N"
+        for name, v in nodes.items():
+            rows = K + 1 if name in ("q", "qd") else K
+            if v.shape != (rows, N):
+                raise ValueError(f"{name} has shape {v.shape}, expected ({rows}, {N})")
+            require_finite(v, name)
+        self.nodes_q, self.nodes_qd = nodes["q"], nodes["qd"]
+        self.qdd_start, self.qdd_end = nodes["qdd_start"], nodes["qdd_end"]
         self.q0, self.q1 = self.nodes_q[0], self.nodes_q[-1]
         self.duration = float(self.breakpoints[-1])
 

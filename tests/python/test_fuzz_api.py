@@ -464,3 +464,51 @@ def test_corpus(case):
     else:
         assert kind == "error" and isinstance(result, ValueError), result
         assert re.search(case["expect"], str(result)), (case["expect"], str(result))
+
+
+# ---- trajectories and time scaling ----
+TRAJECTORY = rd.trajectory.quintic([0.0, 0.5], [1.0, -0.5], 2.0)
+PIECEWISE = {"t": np.array([0.0, 0.5, 1.0]), "q": np.zeros((3, 2)), "qd": np.ones((3, 2)),
+             "qdd_start": np.zeros((2, 2)), "qdd_end": np.ones((2, 2))}
+FUNCTIONS = {
+    "cubic": (lambda q0, q1: rd.trajectory.cubic(q0, q1, 1.0), {"q0": np.zeros(2), "q1": np.ones(2)}),
+    "quintic": (lambda q0, q1: rd.trajectory.quintic(q0, q1, 1.0), {"q0": np.zeros(2), "q1": np.ones(2)}),
+    "trapezoidal": (lambda q0, q1, v_max, a_max: rd.trajectory.trapezoidal(q0, q1, v_max, a_max),
+                    {"q0": np.zeros(2), "q1": np.ones(2), "v_max": np.ones(2), "a_max": np.ones(2)}),
+    "piecewise_cubic": (rd.trajectory.piecewise_cubic, PIECEWISE),
+    "sample": (TRAJECTORY.sample, {"t": np.linspace(0.0, 2.0, 5)}),
+    "scaled_torque": (lambda tau, g: rd.time_scaling.scaled_torque(tau, g, 2.0),
+                      {"tau": np.ones((4, 2)), "g": np.zeros((4, 2))}),
+    "minimum_factor": (rd.time_scaling.minimum_factor, {"tau": np.ones((4, 2)), "g": np.zeros((4, 2)),
+                                                        "tau_max": np.full(2, 3.0)}),
+    "active_constraint": (rd.time_scaling.active_constraint, {"tau": np.ones((4, 2)), "g": np.zeros((4, 2)),
+                                                              "tau_max": np.full(2, 3.0)}),
+}
+
+
+@pytest.mark.parametrize("function", sorted(FUNCTIONS))
+@given(data=st.data())
+@fuzz(20)
+def test_trajectory_and_time_scaling_inputs(function, data):
+    """Valid inputs in any layout give the float64 result; complex, NaN and mis-shaped ones a
+    ValueError naming the argument (strings: that or the TypeError of float())."""
+    call, arguments = FUNCTIONS[function]
+    names = list(arguments)
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    args = [render(v, data.draw(st.sampled_from([np.float64, np.float32, object])),
+                   data.draw(st.sampled_from(LAYOUTS))) for v in arguments.values()]
+    expected = call(*arguments.values())
+    assert same(call(*args), expected) if not isinstance(expected, rd.trajectory.Trajectory) else True
+    k = data.draw(st.integers(0, len(names) - 1))
+    # the first argument sets the sizes: widening it is a defect of the others
+    defect = data.draw(st.sampled_from(["nan", "inf", "complex", "3-d", "strings"] + (["wider"] if k else [])))
+    if defect == "inf" and names[k] == "tau_max":
+        defect = "nan"  # an infinite torque limit is no limit, a valid input
+    spoiled = list(arguments.values())
+    spoiled[k] = spoil(spoiled[k], defect, rng)
+    kind, error = outcome(call, spoiled)
+    assert kind == "error", f"{function}: {names[k]} with {defect} accepted"
+    if defect == "strings" and isinstance(error, TypeError):
+        return
+    assert isinstance(error, ValueError), f"{type(error).__name__}: {error}"
+    assert re.search(rf"\b{re.escape(names[k])}\b", str(error)) or defect == "complex", (names[k], str(error))
