@@ -500,8 +500,9 @@ def test_trajectory_and_time_scaling_inputs(function, data):
     expected = call(*arguments.values())
     assert same(call(*args), expected) if not isinstance(expected, rd.trajectory.Trajectory) else True
     k = data.draw(st.integers(0, len(names) - 1))
-    # the first argument sets the sizes: widening it is a defect of the others
-    defect = data.draw(st.sampled_from(["nan", "inf", "complex", "3-d", "strings"] + (["wider"] if k else [])))
+    # the arguments that set the sizes (the first; q of piecewise_cubic): widening them is a defect of the others
+    sets_sizes = k == 0 or (function == "piecewise_cubic" and names[k] == "q")
+    defect = data.draw(st.sampled_from(["nan", "inf", "complex", "3-d", "strings"] + ([] if sets_sizes else ["wider"])))
     if defect == "inf" and names[k] == "tau_max":
         defect = "nan"  # an infinite torque limit is no limit, a valid input
     spoiled = list(arguments.values())
