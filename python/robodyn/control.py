@@ -30,6 +30,7 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
+from ._arrays import real_array, require_finite
 from .elastic import ElasticJointRobot
 from .robot import Robot
 
@@ -38,7 +39,7 @@ __all__ = ["ComputedTorque", "ElasticPD", "OpenLoop", "PD", "PDGravity", "StateF
 
 def _gain(name: str, value: Any, n: int) -> np.ndarray:
     """A gain matrix (n, n) from a scalar, a diagonal (n,) or a matrix (n, n)."""
-    K = np.asarray(value, dtype=float)
+    K = real_array(value, name)
     if K.ndim == 0 or K.shape == (n,):
         K = np.diag(np.broadcast_to(K, (n,)))
     if K.shape != (n, n):
@@ -49,9 +50,11 @@ def _gain(name: str, value: Any, n: int) -> np.ndarray:
 
 
 def _vector(name: str, value: Any, n: int) -> np.ndarray:
-    v = np.asarray(value, dtype=float)
+    v = real_array(value, name)
     if v.shape != (n,):
         raise ValueError(f"{name} has shape {v.shape}, expected ({n},)")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be finite, got {v}")
     return v
 
 
@@ -95,7 +98,11 @@ class ComputedTorque:
     def _build(self, system: Any, t_final: float) -> _core.Controller:
         robot = _rigid(system, "ComputedTorque")
         N = robot.dof
-        return _core.ComputedTorque(robot._model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), self.t, self.q,
+        t = real_array(self.t, "t")
+        if t.ndim != 1:
+            raise ValueError(f"t has shape {t.shape}, expected (T,)")
+        require_finite(t, "t")
+        return _core.ComputedTorque(robot._model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), t, self.q,
                                     self.qd, self.qdd)
 
 
@@ -123,7 +130,7 @@ class OpenLoop:
         self.tau, self.t, self.zero_order_hold = tau, t, zero_order_hold
 
     def _build(self, system: Any, t_final: float) -> _core.Controller:
-        tau = np.asarray(self.tau, dtype=float)
+        tau = real_array(self.tau, "tau")
         if tau.ndim != 2 or tau.shape[1] != system.dof:
             raise ValueError(f"open-loop tau has shape {tau.shape}, expected (T, {system.dof})")
         t = np.linspace(0.0, t_final, len(tau)) if self.t is None else self.t
@@ -143,7 +150,7 @@ class StateFeedback:
 
     def _build(self, system: Any, t_final: float) -> _core.Controller:
         N = _rigid(system, "StateFeedback").dof
-        K = np.asarray(self.K, dtype=float)
+        K = real_array(self.K, "K")
         if K.shape != (N, 2 * N) or not np.all(np.isfinite(K)):
             raise ValueError(f"K has shape {K.shape}, expected finite ({N}, {2 * N})")
         x_ref = _vector("x_ref", self.x_ref, 2 * N)
@@ -158,7 +165,7 @@ class StateFeedback:
 
 
 def _square(name: str, value: Any, n: int) -> np.ndarray:
-    M = np.asarray(value, dtype=float)
+    M = real_array(value, name)
     if M.shape != (n, n):
         raise ValueError(f"{name} has shape {M.shape}, expected ({n}, {n})")
     if not np.all(np.isfinite(M)):
@@ -175,7 +182,7 @@ def lqr(A: Any, B: Any, Q: Any, R: Any, riccati: bool = False) -> Any:
     exists ((A, B) not stabilisable, R not positive definite, ...)."""
     from scipy.linalg import solve_continuous_are
 
-    B = np.asarray(B, dtype=float)
+    B = real_array(B, "B")
     if B.ndim != 2:
         raise ValueError(f"B has shape {B.shape}, expected (n, m)")
     n, m = B.shape

@@ -513,3 +513,41 @@ def test_trajectory_and_time_scaling_inputs(function, data):
         return
     assert isinstance(error, ValueError), f"{type(error).__name__}: {error}"
     assert re.search(rf"\b{re.escape(names[k])}\b", str(error)) or defect == "complex", (names[k], str(error))
+
+
+# ---- controllers ----
+TIMES = np.array([0.0, 0.5, 1.0])
+CONTROLLERS = {  # name -> (builder of the controller from its arguments, valid arguments, system)
+    "PD": (rd.control.PD, {"Kp": np.full(2, 10.0), "Kd": np.ones(2), "q_ref": np.zeros(2)}, "rigid"),
+    "PDGravity": (rd.control.PDGravity, {"Kp": np.full((2, 2), 1.0) + 9 * np.eye(2), "Kd": np.ones(2),
+                                         "q_ref": np.zeros(2)}, "rigid"),
+    "ComputedTorque": (rd.control.ComputedTorque, {"Kp": np.full(2, 10.0), "Kd": np.ones(2), "t": TIMES,
+                                                   "q": np.zeros((3, 2)), "qd": np.zeros((3, 2)),
+                                                   "qdd": np.zeros((3, 2))}, "rigid"),
+    "ElasticPD": (rd.control.ElasticPD, {"Kp": np.full(2, 10.0), "Kd": np.ones(2), "q_ref": np.zeros(2)}, "elastic"),
+    "OpenLoop": (rd.control.OpenLoop, {"tau": np.ones((4, 2))}, "rigid"),
+    "StateFeedback": (rd.control.StateFeedback, {"K": np.hstack([10 * np.eye(2), np.eye(2)]), "x_ref": np.zeros(4)},
+                      "rigid"),
+}
+SYSTEMS = {"rigid": (rd.models.planar_2r(), np.zeros(4)), "elastic": (ELASTIC, np.zeros(8))}
+
+
+@pytest.mark.parametrize("controller", sorted(CONTROLLERS))
+@given(data=st.data())
+@fuzz(15)
+def test_controller_parameters_simulate_or_raise_value_error(controller, data):
+    build, arguments, kind = CONTROLLERS[controller]
+    system, x0 = SYSTEMS[kind]
+    run = lambda args: rd.simulate(system, x0, t_final=0.02, dt=0.01, control=build(**args)).x
+    expected = run(arguments)
+    layouts = {name: render(v, np.float64, data.draw(st.sampled_from(LAYOUTS))) for name, v in arguments.items()}
+    assert same(run(layouts), expected)
+    name = data.draw(st.sampled_from(sorted(arguments)))
+    defect = data.draw(st.sampled_from(["nan", "complex", "3-d", "strings"] + ([] if name == "t" else ["wider"])))
+    rng = np.random.default_rng(0)
+    kind_, error = outcome(run, [{**arguments, name: spoil(arguments[name], defect, rng)}])
+    assert kind_ == "error", f"{controller}: {name} with {defect} accepted"
+    if defect == "strings" and isinstance(error, TypeError):
+        return
+    assert isinstance(error, ValueError), f"{type(error).__name__}: {error}"
+    assert re.search(rf"\b{re.escape(name)}\b", str(error)) or defect == "complex", (name, defect, str(error))
