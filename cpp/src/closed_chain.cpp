@@ -180,10 +180,10 @@ ClosedChainData::ClosedChainData(const ClosedChain& chain) : data(chain.model())
   A = MatrixXd::Zero(m, m);
   h = VectorXd::Zero(N);
   gamma = VectorXd::Zero(m);
-  // sized and initialized (LLT(n) leaves its status unset, and moving it reads that)
-  llt_M.compute(MatrixXd::Identity(N, N));
-  llt_A.compute(MatrixXd::Identity(m, m));
-  llt_closed.compute(MatrixXd::Identity(n_a, n_a));
+  // sized, status set (LLT(n) leaves it unset, and moving it reads that); zeros stop at the first pivot
+  llt_M.compute(MatrixXd::Zero(N, N));
+  llt_A.compute(MatrixXd::Zero(m, m));
+  llt_closed.compute(MatrixXd::Zero(n_a, n_a));
 }
 
 const VectorXd& loop_residual(const ClosedChain& chain, ClosedChainData& d, const ConstVectorRef& q) {

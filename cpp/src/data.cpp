@@ -33,7 +33,7 @@ Data::Data(const Model& model) {
   M_held = MatrixXd::Zero(N, N);
   tau_net = VectorXd::Zero(N);
   f_hold = VectorXd::Zero(N);
-  llt.compute(MatrixXd::Identity(N, N));  // sized and initialized (LLT(N) leaves its status unset)
+  llt.compute(MatrixXd::Zero(N, N));  // sized, status set (LLT(N) leaves it unset); stops at the first pivot
   s0.assign(n, Vector6d::Zero());
   sdot0.assign(n, Vector6d::Zero());
   v_r.assign(n, Vector6d::Zero());
