@@ -329,18 +329,14 @@ def print_flops(flops, clock_ghz):
 
 # ---- the Python comparison -----------------------------------------------------------------
 
-def median_seconds(function, repeat, number=1):
-    return statistics.median(timeit.repeat(function, repeat=repeat, number=number)) / number
-
-
-def paired_medians(f, g, repeat, number):
-    """Medians of `repeat` timings of f and of g (seconds per call), taken in turns so that both
-    meet the same load on the machine."""
-    tf, tg = [], []
+def medians_in_turns(functions, repeat, number=1):
+    """{name: median seconds per call} of `repeat` timings of each function, taken in turns (one
+    timing of each per round), so that all meet the same load and clock of the machine."""
+    times = {name: [] for name in functions}
     for _ in range(repeat):
-        tf.append(timeit.timeit(f, number=number) / number)
-        tg.append(timeit.timeit(g, number=number) / number)
-    return statistics.median(tf), statistics.median(tg)
+        for name, f in functions.items():
+            times[name].append(timeit.timeit(f, number=number) / number)
+    return {name: statistics.median(t) for name, t in times.items()}
 
 
 def compare_python(panda, batch, seed):
@@ -368,12 +364,13 @@ def compare_python(panda, batch, seed):
     one_thread = robot.inverse_dynamics(Q, QD, QDD, threads=1)
     error = float(np.max(np.abs(one_thread - TAU)))
     identical = all(np.array_equal(robot.inverse_dynamics(Q, QD, QDD, threads=n), one_thread) for n in PYTHON_THREADS)
-    batch_s = {n: median_seconds(lambda: robot.inverse_dynamics(Q, QD, QDD, threads=n), repeat=15)
-               for n in PYTHON_THREADS}
-    loop_s = median_seconds(loop, repeat=5)
+    batches = {n: (lambda n=n: robot.inverse_dynamics(Q, QD, QDD, threads=n)) for n in PYTHON_THREADS}
+    timed = medians_in_turns({"loop": loop, **batches}, repeat=7)
+    batch_s, loop_s = {n: timed[n] for n in PYTHON_THREADS}, timed["loop"]
     q, qd, qdd = Q[0], QD[0], QDD[0]
-    single_robodyn, single_pinocchio = paired_medians(lambda: robot.inverse_dynamics(q, qd, qdd),
-                                                      lambda: pin.rnea(model, data, q, qd, qdd), 15, 20000)
+    single = medians_in_turns({"robodyn": lambda: robot.inverse_dynamics(q, qd, qdd),
+                               "pinocchio": lambda: pin.rnea(model, data, q, qd, qdd)}, 15, 20000)
+    single_robodyn, single_pinocchio = single["robodyn"], single["pinocchio"]
     return {"robot": "panda", "dof": model.nv, "batch": batch, "max_abs_difference": error,
             "threads_identical": identical, "pinocchio_loop_s": loop_s,
             "robodyn_batch_s": batch_s[1], "speedup": loop_s / batch_s[1],
@@ -389,7 +386,7 @@ def print_python(p):
     print(f"  robot.inverse_dynamics(q, qd, qdd)  {p['robodyn_single_us']:6.3f} us")
     print(f"  pinocchio.rnea(model, data, ...)    {p['pinocchio_single_us']:6.3f} us")
     print(f"  ratio {p['single_ratio']:.2f} (target <= 1: {verdict})")
-    print(f"\nPython, {p['robot']}, a batch of {p['batch']} samples:")
+    print(f"\nPython, {p['robot']}, a batch of {p['batch']} samples (medians of 7, in turns):")
     print(f"  loop over pinocchio.rnea                        {p['pinocchio_loop_s'] * 1e3:9.2f} ms"
           f"  ({p['pinocchio_loop_s'] / p['batch'] * 1e9:7.1f} ns/sample)")
     for n, t in p["threads"].items():
