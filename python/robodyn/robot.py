@@ -741,23 +741,23 @@ class Robot:
 
     # ---- derivatives and linearization (MATH.md §4) ----
 
-    def inverse_dynamics_derivatives(self, q: Any, qd: Any, qdd: Any) -> tuple:
+    def inverse_dynamics_derivatives(self, q: Any, qd: Any, qdd: Any, threads: Optional[int] = None) -> tuple:
         """(dtau_dq, dtau_dqd) of inverse_dynamics at (q, qd, qdd): (N, N) each, or (T, N, N) for a
         batch. Analytic (the Carpentier-Mansard recursion in C++, O(N^2)), the whole model: motors add
         nothing (B_m is constant), friction its slope to dtau_dqd; with sgn Coulomb friction, the
         step at qd_i = 0 is left out there (only the viscous slope counts). dtau/dqdd = mass_matrix(q).
         """
-        return self._evaluate(_core.rnea_derivatives, _core.rnea_derivatives_batch, q, qd, qdd)
+        return self._evaluate(_core.rnea_derivatives, _core.rnea_derivatives_batch, q, qd, qdd, threads=threads)
 
-    def forward_dynamics_derivatives(self, q: Any, qd: Any, tau: Any) -> tuple:
+    def forward_dynamics_derivatives(self, q: Any, qd: Any, tau: Any, threads: Optional[int] = None) -> tuple:
         """(dqdd_dq, dqdd_dqd, dqdd_dtau) of forward_dynamics at (q, qd, tau): (N, N) each, or
         (T, N, N) for a batch; -M^-1 dtau_dq, -M^-1 dtau_dqd and M^-1 at qdd = forward_dynamics(q, qd, tau)."""
         return self._evaluate(_core.forward_dynamics_derivatives, _core.forward_dynamics_derivatives_batch, q, qd,
-                              tau)
+                              tau, threads=threads)
 
-    def gravity_jacobian(self, q: Any) -> np.ndarray:
+    def gravity_jacobian(self, q: Any, threads: Optional[int] = None) -> np.ndarray:
         """G(q) = dg/dq: (N, N) or (T, N, N), analytic."""
-        return self._evaluate(_core.gravity_jacobian, _core.gravity_jacobian_batch, q)
+        return self._evaluate(_core.gravity_jacobian, _core.gravity_jacobian_batch, q, threads=threads)
 
     def _trajectory_sample(self, q: Any, qd: Any, qdd: Any, where: str) -> tuple:
         """(q, qd, qdd) as arrays; qd and qdd both omitted: zero (an equilibrium)."""
@@ -768,7 +768,7 @@ class Robot:
             qd = qdd = np.zeros((len(q), self.dof) if q.ndim == 2 else self.dof)  # valid: errors name q
         return q, qd, qdd
 
-    def linearize(self, q: Any, qd: Any = None, qdd: Any = None) -> tuple:
+    def linearize(self, q: Any, qd: Any = None, qdd: Any = None, threads: Optional[int] = None) -> tuple:
         """(A, B) of the state equation of x = [q, qd] linearized along (q, qd, qdd) (MATH.md §4):
 
             A = [[0, I], [-M^-1 D, -M^-1 C2]],  B = [[0], [M^-1]],  D = dtau/dq, C2 = dtau/dqd,
@@ -778,13 +778,15 @@ class Robot:
         A = [[0, I], [-M^-1 G, 0]] (the lower right block is -M^-1 F_V with viscous friction).
         """
         q, qd, qdd = self._trajectory_sample(q, qd, qdd, "linearize")
-        return self._evaluate(_core.linearize, _core.linearize_batch, q, qd, qdd)
+        return self._evaluate(_core.linearize, _core.linearize_batch, q, qd, qdd, threads=threads)
 
-    def linearization_terms(self, q: Any, qd: Any = None, qdd: Any = None) -> LinearizationTerms:
+    def linearization_terms(self, q: Any, qd: Any = None, qdd: Any = None,
+                            threads: Optional[int] = None) -> LinearizationTerms:
         """The lecture's M, G, C1, C2, D of the linearized model M dqdd + C2 dqd + D dq = du along
         (q, qd, qdd) (qd, qdd omitted: an equilibrium): G = dg/dq, C1 = dc/dq, C2 = dtau/dqd (= dc/dqd
         without friction), D = G + C1 + d(M qdd)/dq = dtau/dq. (N, N) each, or (T, N, N) for a batch."""
         q, qd, qdd = self._trajectory_sample(q, qd, qdd, "linearization_terms")
-        D, C2 = self.inverse_dynamics_derivatives(q, qd, qdd)
-        C1 = self._evaluate(_core.coriolis_derivatives, _core.coriolis_derivatives_batch, q, qd)[0]
-        return LinearizationTerms(self.mass_matrix(q), self.gravity_jacobian(q), C1, C2, D)
+        D, C2 = self.inverse_dynamics_derivatives(q, qd, qdd, threads=threads)
+        C1 = self._evaluate(_core.coriolis_derivatives, _core.coriolis_derivatives_batch, q, qd, threads=threads)[0]
+        return LinearizationTerms(self.mass_matrix(q, threads=threads), self.gravity_jacobian(q, threads=threads), C1,
+                                  C2, D)

@@ -82,7 +82,9 @@ def test_robot_methods_take_threads(robot):
                          ("kinetic_energy", (Q, QD)), ("potential_energy", (Q,)), ("jacobian", (Q,)),
                          ("frame_placement", (Q,)), ("coriolis_matrix", (Q, QD)), ("regressor", (Q, QD, QDD)),
                          ("forward_dynamics_stiction", (Q, 0 * QD, QDD)), ("friction_torque", (QD,)),
-                         ("jdot_qd", (Q, QD))]:
+                         ("jdot_qd", (Q, QD)), ("inverse_dynamics_derivatives", (Q, QD, QDD)),
+                         ("forward_dynamics_derivatives", (Q, QD, QDD)), ("gravity_jacobian", (Q,)),
+                         ("linearize", (Q, QD, QDD)), ("linearization_terms", (Q, QD, QDD))]:
         f = getattr(robot, method)
         assert_same_bits(f(*args, threads=3), f(*args), method)
     ts, ts3 = robot.task_space(Q, QD, damping=0.1), robot.task_space(Q, QD, damping=0.1, threads=2)
