@@ -7,14 +7,6 @@ using namespace pybind11::literals;
 
 namespace {
 
-// Throws ValueError unless `frame` indexes a frame of `model`.
-void check_frame(const Model& model, int frame) {
-  const int count = static_cast<int>(model.frames.size());
-  if (frame < 0 || frame >= count)
-    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range [0, " +
-                                std::to_string(count) + ")");
-}
-
 void def_jacobian(py::module_& m) {
   const char* doc = "Jacobian (6, N) of the origin of `frame`: [v; omega] = J(q) qd, base coordinates.";
   m.def(

@@ -8,14 +8,6 @@ using namespace pybind11::literals;
 
 namespace {
 
-// Throws ValueError unless `frame` indexes a frame of `model` (checked before a batch starts).
-void check_frame(const Model& model, int frame) {
-  const int count = static_cast<int>(model.frames.size());
-  if (frame < 0 || frame >= count)
-    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range [0, " +
-                                std::to_string(count) + ")");
-}
-
 void def_jdot_qd(py::module_& m) {
   const char* doc =
       "Jdot(q, qd) qd (6,) of the origin of `frame`: its classical acceleration [a; alpha] at qdd = 0, base "

@@ -40,6 +40,14 @@ inline void check_workspace(const Model& model, const Data& data) {
                                 " dof, the model has " + std::to_string(model.dof()) + "): build Data(model) again");
 }
 
+/// Throws ValueError unless `frame` indexes a frame of `model` (checked before a batch starts).
+inline void check_frame(const Model& model, int frame) {
+  const int count = static_cast<int>(model.frames.size());
+  if (frame < 0 || frame >= count)
+    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range [0, " +
+                                std::to_string(count) + ")");
+}
+
 /// The docstring of name_batch from that of name.
 inline std::string batch_doc(const std::string& doc) {
   return doc + " Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.";

@@ -27,6 +27,16 @@ def real_array(value: Any, name: str) -> np.ndarray:
         raise ValueError(f"{name} must be an array of real numbers: {error}") from None
 
 
+def finite_vector(value: Any, name: str, n: int) -> np.ndarray:
+    """`value` as a real, finite (n,) float array; ValueError naming `name` otherwise."""
+    v = real_array(value, name)
+    if v.shape != (n,):
+        raise ValueError(f"{name} has shape {v.shape}, expected ({n},)")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be finite, got {v}")
+    return v
+
+
 def samples(value: Any, name: str, n: int) -> np.ndarray:
     """`value` as a real, finite (n,) or (T, n) float array; ValueError naming `name` otherwise."""
     x = real_array(value, name)

@@ -335,6 +335,22 @@ def _write_csv(path, robot, t, q, qd, qdd, tau, extra=()):
     np.savetxt(path, table, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
 
 
+def _outputs(args, command, robot, motion, tau_max, title, extra=()):
+    """--out (CSV, with the `extra` (name, (T, N)) columns) and --plot (PNG) of one motion; 2 when
+    the plot needs matplotlib and it is missing, else 0."""
+    if args.out:
+        _write_csv(args.out, robot, motion.t, motion.q, motion.qd, motion.qdd, motion.tau, extra)
+    if args.plot:
+        from . import demo
+        try:
+            demo.plot_torques([motion], np.full(robot.dof, np.inf) if tau_max is None else tau_max, Path(args.plot),
+                              title)
+        except ImportError as error:
+            print(f"robodyn {command}: {error}", file=sys.stderr)
+            return 2
+    return 0
+
+
 def torques_main(args):
     """`robodyn torques`: tau and g along a rest-to-rest cubic or quintic (inverse dynamics)."""
     try:
@@ -354,18 +370,9 @@ def torques_main(args):
     rows = [[_num(t[k])] + [_num(v) for v in tau[k]] + [_num(v) for v in g[k]] for k in shown]
     print("\n".join(_table(rows, header)))
     print("\n".join(_peaks(robot.joint_names, tau, t, tau_max) + _peaks(robot.joint_names, g, t, None, "g")))
-    if args.out:
-        _write_csv(args.out, robot, t, q, qd, qdd, tau, [("g", g)])
-    if args.plot:
-        from . import demo
-        try:
-            demo.plot_torques([demo.Motion(args.profile, t, q, qd, qdd, tau, g, 0.0)],
-                              np.full(robot.dof, np.inf) if tau_max is None else tau_max, Path(args.plot),
-                              f"{robot.name or args.robot}: {args.profile} in {_num(duration)} s")
-        except ImportError as error:
-            print(f"robodyn torques: {error}", file=sys.stderr)
-            return 2
-    return 0
+    from . import demo
+    return _outputs(args, "torques", robot, demo.Motion(args.profile, t, q, qd, qdd, tau, g, 0.0), tau_max,
+                    f"{robot.name or args.robot}: {args.profile} in {_num(duration)} s", [("g", g)])
 
 
 def scale_main(args):
@@ -437,19 +444,11 @@ def optimize_main(args):
             print(f"  the uniformly scaled {args.profile} needs {_num(k)} s")
         except ValueError as error:
             print(f"  the uniformly scaled {args.profile} cannot meet the limits: {error}")
-    if args.out:
-        _write_csv(args.out, robot, result.t, result.q, result.qd, result.qdd, result.tau)
-    if args.plot:
-        from . import demo
-        try:
-            motion = demo.Motion(f"minimum {args.objective}", result.t, result.q, result.qd, result.qdd, result.tau,
-                                 robot.gravity_torque(result.q), result.energy)
-            demo.plot_torques([motion], np.full(robot.dof, np.inf) if tau_max is None else tau_max, Path(args.plot),
-                              f"{robot.name or args.robot}: minimum {args.objective}, T = {_num(result.duration)} s")
-        except ImportError as error:
-            print(f"robodyn optimize: {error}", file=sys.stderr)
-            return 2
-    return 0
+    from . import demo
+    motion = demo.Motion(f"minimum {args.objective}", result.t, result.q, result.qd, result.qdd, result.tau,
+                         robot.gravity_torque(result.q), result.energy)
+    return _outputs(args, "optimize", robot, motion, tau_max,
+                    f"{robot.name or args.robot}: minimum {args.objective}, T = {_num(result.duration)} s")
 
 
 def demo_main(args):

@@ -30,7 +30,7 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
-from ._arrays import real_array, require_finite
+from ._arrays import finite_vector, real_array, require_finite
 from .elastic import ElasticJointRobot
 from .robot import Robot
 
@@ -49,15 +49,6 @@ def _gain(name: str, value: Any, n: int) -> np.ndarray:
     return K
 
 
-def _vector(name: str, value: Any, n: int) -> np.ndarray:
-    v = real_array(value, name)
-    if v.shape != (n,):
-        raise ValueError(f"{name} has shape {v.shape}, expected ({n},)")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
-
-
 def _rigid(system: Any, controller: str) -> Robot:
     if not isinstance(system, Robot):
         raise ValueError(f"{controller} controls a Robot; use ElasticPD for an ElasticJointRobot")
@@ -72,7 +63,7 @@ class PD:
 
     def _build(self, system: Any, t_final: float) -> _core.Controller:
         N = _rigid(system, type(self).__name__).dof
-        return _core.PD(_gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), _vector("q_ref", self.q_ref, N))
+        return _core.PD(_gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), finite_vector(self.q_ref, "q_ref", N))
 
 
 class PDGravity(PD):
@@ -83,7 +74,7 @@ class PDGravity(PD):
         robot = _rigid(system, "PDGravity")
         N = robot.dof
         return _core.PDGravity(robot._model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N),
-                               _vector("q_ref", self.q_ref, N))
+                               finite_vector(self.q_ref, "q_ref", N))
 
 
 class ComputedTorque:
@@ -119,7 +110,7 @@ class ElasticPD:
             raise ValueError("ElasticPD controls an ElasticJointRobot")
         N = system.dof
         return _core.ElasticPD(system._core_model, system._elastic, _gain("Kp", self.Kp, N),
-                               _gain("Kd", self.Kd, N), _vector("q_ref", self.q_ref, N))
+                               _gain("Kd", self.Kd, N), finite_vector(self.q_ref, "q_ref", N))
 
 
 class OpenLoop:
@@ -153,8 +144,8 @@ class StateFeedback:
         K = real_array(self.K, "K")
         if K.shape != (N, 2 * N) or not np.all(np.isfinite(K)):
             raise ValueError(f"K has shape {K.shape}, expected finite ({N}, {2 * N})")
-        x_ref = _vector("x_ref", self.x_ref, 2 * N)
-        u_ref = np.zeros(N) if self.u_ref is None else _vector("u_ref", self.u_ref, N)
+        x_ref = finite_vector(self.x_ref, "x_ref", 2 * N)
+        u_ref = np.zeros(N) if self.u_ref is None else finite_vector(self.u_ref, "u_ref", N)
         Kp, Kd = K[:, :N], K[:, N:]
         condition = np.linalg.cond(Kp)
         if not condition < 1e12:

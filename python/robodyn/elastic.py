@@ -21,7 +21,7 @@ from typing import Any, Callable, NamedTuple, Optional
 import numpy as np
 
 from . import _core
-from ._arrays import real_array, require_finite
+from ._arrays import finite_vector, real_array, require_finite
 from .robot import Robot
 
 __all__ = ["ElasticJointRobot", "Equilibrium", "with_rotor_bodies"]
@@ -36,16 +36,6 @@ def _per_joint(name: str, value: Any, n: int) -> np.ndarray:
         return np.full(n, float(v))
     if v.shape != (n,):
         raise ValueError(f"{name} must be a scalar or have one entry per joint ({n}), got shape {v.shape}")
-    return v
-
-
-def _configuration(name: str, value: Any, n: int) -> np.ndarray:
-    """`value` as a finite (n,) float array."""
-    v = real_array(value, name)
-    if v.shape != (n,):
-        raise ValueError(f"{name} has shape {v.shape}, expected ({n},)")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{name} must be finite, got {v}")
     return v
 
 
@@ -225,13 +215,13 @@ class ElasticJointRobot:
             raise ValueError("equilibrium: give exactly one of theta (motor positions) and tau (motor torques)")
         N, K = self.dof, self.stiffness
         if theta is not None:
-            theta = _configuration("theta", theta, N)
+            theta = finite_vector(theta, "theta", N)
             q = self._newton(lambda q: self._gravity(q) + K * (q - theta),
                              lambda q: self._gravity_jacobian(q) + np.diag(K), theta.copy(), K * theta,
                              max_iterations, f"theta = {theta}")
             return Equilibrium(q, theta, K * (theta - q))
-        tau = _configuration("tau", tau, N)
-        q0 = self.equilibrium(theta=np.zeros(N)).q if q_guess is None else _configuration("q_guess", q_guess, N)
+        tau = finite_vector(tau, "tau", N)
+        q0 = self.equilibrium(theta=np.zeros(N)).q if q_guess is None else finite_vector(q_guess, "q_guess", N)
         q = self._newton(lambda q: self._gravity(q) - tau, self._gravity_jacobian, q0, tau, max_iterations,
                          f"tau = {tau}")
         return Equilibrium(q, q + tau / K, tau.copy())
