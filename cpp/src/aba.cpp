@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "aba_leading.hpp"
 #include "joint.hpp"
 #include "robodyn/crba.hpp"
 #include "robodyn/friction.hpp"
@@ -48,14 +49,10 @@ Matrix6d congruence(const Transform& X, const Matrix6d& A) {
 
 }  // namespace
 
-const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
-                    const ConstVectorRef& tau) {
-  detail::check_size(model, q, "q");
-  detail::check_size(model, qd, "qd");
-  detail::check_size(model, tau, "tau");
-  if (!model.is_tree())
-    throw std::invalid_argument("aba needs a tree without coordinate map and a diagonal B_m; use forward_dynamics");
-  const int n = model.nbodies();
+namespace detail {
+
+void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                 const ConstVectorRef& tau, int n) {
   const VectorXd* tau_f = model.has_friction() ? &friction_torque(model, data, qd) : nullptr;
   // pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
   for (int i = 0; i < n; ++i) {
@@ -99,6 +96,18 @@ const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, con
     data.qdd[i] = (data.u[i] - data.U[i].dot(a)) / data.D[i];
     a[k] += data.qdd[i];
   }
+}
+
+}  // namespace detail
+
+const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
+                    const ConstVectorRef& tau) {
+  detail::check_size(model, q, "q");
+  detail::check_size(model, qd, "qd");
+  detail::check_size(model, tau, "tau");
+  if (!model.is_tree())
+    throw std::invalid_argument("aba needs a tree without coordinate map and a diagonal B_m; use forward_dynamics");
+  detail::aba_leading(model, data, q, qd, tau, model.nbodies());
   return data.qdd;
 }
 

@@ -6,6 +6,7 @@
 
 #include "robodyn/aba.hpp"
 #include "robodyn/energy.hpp"
+#include "aba_leading.hpp"
 #include "format.hpp"
 #include "tree_copy.hpp"
 
@@ -26,6 +27,32 @@ void check_sizes(const Model& model, const ElasticData& data, const ElasticJoint
     throw std::invalid_argument("x has size " + std::to_string(x.size()) + ", expected 4N = " + std::to_string(4 * N));
 }
 
+// Whether the motors decouple from the links: bodies N..2N-1 are revolute leaves on the base,
+// massless, spinning about a principal axis (I e_z = B e_z, B > 0), as reduced_elastic_model
+// builds them. On them ABA gives thetadd = (u - tau_f) / B exactly.
+bool motors_decouple(const Model& model) {
+  const int n = model.nbodies(), N = n / 2;
+  if (n % 2 != 0 || !model.is_tree() || model.has_motors()) return false;
+  for (int i = N; i < n; ++i) {
+    const Inertia& I = model.I[i];
+    if (model.parent[i] >= 0 || model.joint_type[i] != JointType::Revolute || I.m != 0.0 || !I.h.isZero() ||
+        I.I(0, 2) != 0.0 || I.I(1, 2) != 0.0 || !(I.I(2, 2) > 0.0))
+      return false;
+  }
+  return true;  // and no body hangs from a motor: every body after N has the base as parent
+}
+
+// xdot of the reduced model at u: ABA on the N links, then each motor on its own
+void decoupled_dynamics(const Model& model, ElasticData& data, const ConstVectorRef& x) {
+  const int N = model.nbodies() / 2, n = 2 * N;
+  Data& d = data.data;
+  detail::aba_leading(model, d, x.head(n), x.tail(n), data.u, N);
+  data.xdot.head(n) = x.tail(n);
+  data.xdot.segment(n, N) = d.qdd.head(N);
+  for (int i = N; i < n; ++i)
+    data.xdot[n + i] = (data.u[i] - (model.has_friction() ? d.tau_f[i] : 0.0)) / model.I[i].I(2, 2);
+}
+
 // xdot under the transmission torques, tau on the motors and, when given, f on (q, theta)
 const VectorXd& elastic_dynamics_(const Model& model, ElasticData& data, const ElasticJoints& elastic,
                                   const ConstVectorRef& x, const ConstVectorRef& tau, const ConstVectorRef* f) {
@@ -38,6 +65,10 @@ const VectorXd& elastic_dynamics_(const Model& model, ElasticData& data, const E
                      elastic.D.cwiseProduct(x.segment(n, N) - x.tail(N)));
   data.u.tail(N) = tau - data.u.head(N);
   if (f) data.u += *f;
+  if (motors_decouple(model)) {
+    decoupled_dynamics(model, data, x);
+    return data.xdot;
+  }
   const VectorXd& a = model.is_tree() ? aba(model, data.data, x.head(n), x.tail(n), data.u)
                                       : forward_dynamics(model, data.data, x.head(n), x.tail(n), data.u);
   data.xdot.head(n) = x.tail(n);

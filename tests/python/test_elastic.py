@@ -107,6 +107,23 @@ def panda(panda_urdf, panda_fingers):
     return rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
 
 
+def test_reduced_model_decouples_its_motors(panda, random_robot_urdf, assert_close):
+    """The reduced model's dynamics take ABA on the links and thetadd = (u - tau_f) / B on each
+    motor: the same xdot as CRBA + Cholesky on all 2N coordinates, friction on both sides."""
+    for robot in [panda, rd.Robot.from_urdf(random_robot_urdf(5, 3, True))]:
+        N = robot.dof
+        ej = rd.ElasticJointRobot(robot, stiffness=RNG.uniform(100, 1000, N), motor_inertia=RNG.uniform(0.1, 1, N),
+                                  damping=RNG.uniform(0, 1, N))
+        ej.model.set_friction(viscous=RNG.uniform(0, 1, 2 * N), coulomb=RNG.uniform(0, 1, 2 * N), smoothing=0.1)
+        for _ in range(3):
+            x, tau = random_state(N, deflection=0.3), RNG.uniform(-5, 5, N)
+            spring = ej.stiffness * (x[:N] - x[N:2 * N]) + ej.damping * (x[2 * N:3 * N] - x[3 * N:])
+            u = np.concatenate([-spring, tau + spring])
+            accelerations = ej.model.forward_dynamics(x[:2 * N], x[2 * N:], u, method="cholesky")
+            assert_close(f"{robot.name} elastic: decoupled motors", ej.dynamics(x, tau),
+                         np.concatenate([x[2 * N:], accelerations]))
+
+
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("robot_name", ["2r", "panda"])
 def test_energy_balance(kind, robot_name, panda, assert_close):
