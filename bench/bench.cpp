@@ -84,6 +84,8 @@ std::vector<bench::Result> run(const std::string& robot, const robodyn::Model& m
           [&](int k) -> decltype(auto) { return robodyn::forward_dynamics(model, data, p.q[k], p.qd[k], p.tau[k]); });
   measure("jacobian", [&](int k) -> decltype(auto) { return robodyn::jacobian(model, data, p.q[k], frame); });
   measure("kinetic_energy", [&](int k) { return robodyn::kinetic_energy(model, data, p.q[k], p.qd[k]); });
+  measure("coriolis_matrix",
+          [&](int k) -> decltype(auto) { return robodyn::coriolis_matrix(model, data, p.q[k], p.qd[k]); });
   // one RK4 step of x = [q, qd] under a held torque, dt = 1 ms
   robodyn::Rk4 rk4(model);
   Eigen::VectorXd x(2 * n);

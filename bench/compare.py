@@ -31,12 +31,15 @@ sys.path.insert(0, str(BENCH))
 from random_chain import random_urdf  # noqa: E402
 
 ALGORITHMS = ["rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "forward_dynamics", "jacobian",
-              "kinetic_energy", "rk4_step", "rnea_derivatives", "forward_dynamics_derivatives"]
+              "kinetic_energy", "coriolis_matrix", "rk4_step", "rnea_derivatives", "forward_dynamics_derivatives"]
 PANDA_LOCKED = ["panda_finger_joint1", "panda_finger_joint2"]
 CHAINS = [2, 7, 15, 30, 60, 90, 120]
 SCALING_ALGORITHMS = ("rnea", "aba", "crba")
 # foundation target: these algorithms on these robots within TARGET_RATIO of Pinocchio
 TARGET_ROBOTS, TARGET_ALGORITHMS, TARGET_RATIO = ("panda", "ur5"), ("rnea", "crba", "aba"), 1.5
+# issue 9: the largest ratio of each C++ call on these robots (forward_dynamics: CRBA + Cholesky)
+SPEED_TARGETS = {"rnea": 0.7, "gravity_torque": 0.7, "crba": 0.7, "aba": 0.7, "forward_dynamics": 0.7,
+                 "rnea_derivatives": 1.0, "coriolis_matrix": 1.0}
 # issue 9: a Python batch (100,000 Panda samples) against a Python loop over pinocchio.rnea, by threads
 PYTHON_BATCH_TARGETS = {1: 2.0, 2: 3.5}
 PYTHON_THREADS = (1, 2)
@@ -194,6 +197,16 @@ def print_cpp(rows):
 
 def target_rows(rows):
     return [r for r in rows if r["robot"] in TARGET_ROBOTS and r["algorithm"] in TARGET_ALGORITHMS]
+
+
+def print_speed_targets(rows):
+    """Each SPEED_TARGETS call on TARGET_ROBOTS: its worst ratio against its target."""
+    print(f"\nspeed targets on {' and '.join(TARGET_ROBOTS)} (worst ratio):")
+    for algorithm, target in SPEED_TARGETS.items():
+        worst = max((r for r in rows if r["robot"] in TARGET_ROBOTS and r["algorithm"] == algorithm),
+                    key=lambda r: r["ratio"])
+        verdict = "met" if worst["ratio"] <= target else "missed"
+        print(f"  {algorithm:<20} {worst['ratio']:5.2f} on {worst['robot']:<6} (target <= {target}: {verdict})")
 
 
 def print_markdown(rows):
@@ -450,6 +463,7 @@ def main():
     verdict = "met" if worst["ratio"] <= TARGET_RATIO else "missed"
     print(f"\ntarget: rnea, crba, aba on panda and ur5 within {TARGET_RATIO}x of Pinocchio: {verdict} "
           f"(worst {worst['algorithm']} on {worst['robot']}: {worst['ratio']:.2f}x)")
+    print_speed_targets(rows)
     if not all(r["same_result"] for r in rows):
         print("warning: some rows computed different results in the two libraries (fingerprints differ)")
     if args.markdown:

@@ -100,6 +100,10 @@ std::vector<bench::Result> run(const std::string& robot, const Model& model, pin
   });
   measure("kinetic_energy",
           [&](int k) { return pinocchio::computeKineticEnergy(model, data, Ref(p.q[k]), Ref(p.qd[k])); });
+  // the Christoffel-consistent C(q, v) with C v = c, as robodyn's coriolis_matrix
+  measure("coriolis_matrix", [&](int k) -> decltype(auto) {
+    return pinocchio::computeCoriolisMatrix(model, data, Ref(p.q[k]), Ref(p.qd[k]));
+  });
   // one RK4 step of x = [q, qd] under a held torque, dt = 1 ms: four aba calls and the vector
   // arithmetic of robodyn's Rk4 (q integrates as a vector: nq = nv on the benchmark robots)
   VectorXd x(2 * n), x_stage(2 * n), k1(2 * n), k2(2 * n), k3(2 * n), k4(2 * n);
