@@ -9,92 +9,53 @@
 #include "robodyn/rnea.hpp"
 
 namespace robodyn {
-namespace {
-
-// M skew(r): row i is m_i x r
-Matrix3d times_skew(const Matrix3d& M, const Vector3d& r) {
-  Matrix3d out;
-  for (int i = 0; i < 3; ++i) out.row(i) = M.row(i).cross(r.transpose());
-  return out;
-}
-
-// skew(r) M: column j is r x m_j
-Matrix3d skew_times(const Vector3d& r, const Matrix3d& M) {
-  Matrix3d out;
-  for (int j = 0; j < 3; ++j) out.col(j) = r.cross(M.col(j));
-  return out;
-}
-
-// E^T B E for a 3x3 block B
-template <typename Block>
-Matrix3d rotated(const Matrix3d& E, const Block& B) {
-  const Matrix3d BE = B.lazyProduct(E);
-  return E.transpose().lazyProduct(BE);
-}
-
-// X^T A X for a symmetric 6x6 A and X = ^i X_p = diag(E, E) [1 0; -rx 1]: the blocks turned to
-// the parent's axes, B = E^T A E, then shifted: C21 = B21 - B22 rx, C11 = B11 - B12 rx + rx C21.
-Matrix6d congruence(const Transform& X, const Matrix6d& A) {
-  const Matrix3d B11 = rotated(X.E, A.topLeftCorner<3, 3>());
-  const Matrix3d B12 = rotated(X.E, A.topRightCorner<3, 3>());
-  const Matrix3d B22 = rotated(X.E, A.bottomRightCorner<3, 3>());
-  const Matrix3d C21 = B12.transpose() - times_skew(B22, X.r);
-  Matrix6d C;
-  C.topLeftCorner<3, 3>() = B11 - times_skew(B12, X.r) + skew_times(X.r, C21);
-  C.bottomLeftCorner<3, 3>() = C21;
-  C.topRightCorner<3, 3>() = C21.transpose();
-  C.bottomRightCorner<3, 3>() = B22;
-  return C;
-}
-
-}  // namespace
 
 namespace detail {
 
 void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                  const ConstVectorRef& tau, int n) {
   const VectorXd* tau_f = model.has_friction() ? &friction_torque(model, data, qd) : nullptr;
-  // pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
+  // pass 1: placements, joint axes s_i, velocities, velocity-product accelerations, rigid-body
+  // inertias and bias forces, all in base coordinates (RBDA §7.3 with a fixed frame)
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    const int k = detail::axis_index(model.joint_type[i]);
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q[i]);
+    detail::place_body(model, data, i, q[i]);
+    const Vector6d& s = data.s0[i] = detail::joint_axis_in_base(model, data, i);
+    const Vector6d vJ = s * qd[i];
     Vector6d& v = data.v[i];
-    if (p < 0)
-      v.setZero();
-    else
-      v = X.apply(data.v[p]);
-    data.c_bias[i] = detail::cross_joint(v, k, qd[i]);  // v x vJ, since vJ x vJ = 0
-    v[k] += qd[i];
-    const Inertia& I = model.I[i];
-    data.IA[i] = I.matrix();
-    data.pA[i] = cross_force(data.v[i], I * data.v[i]);
+    v = p < 0 ? vJ : Vector6d(data.v[p] + vJ);
+    data.c_bias[i] = cross_motion(v, vJ);
+    const Inertia Y = model.I[i].transformed_by_transpose(Transform{data.oR[i].transpose(), data.op[i]});
+    data.IA[i] = Y.matrix();
+    data.pA[i] = cross_force(v, Y * v);
   }
-  // pass 2: articulated-body inertias and bias forces, tip to base
+  // pass 2: articulated-body inertias and bias forces, tip to base; in base coordinates a
+  // child's terms add to its parent's untransformed
   for (int i = n - 1; i >= 0; --i) {
-    const int k = detail::axis_index(model.joint_type[i]);
-    data.U[i] = data.IA[i].col(k);
-    data.D[i] = data.U[i][k] + (model.has_motors() ? model.B_m(i, i) : 0.0);  // armature
+    const Vector6d& s = data.s0[i];
+    Vector6d& U = data.U[i];
+    U.noalias() = data.IA[i] * s;
+    data.D[i] = s.dot(U) + (model.has_motors() ? model.B_m(i, i) : 0.0);  // armature
     if (!(data.D[i] > 0.0))
       throw std::domain_error("articulated inertia of joint '" + model.joint_names[i] +
                               "' is not positive (a massless subtree?)");
-    data.u[i] = tau[i] - data.pA[i][k] - (tau_f ? (*tau_f)[i] : 0.0);
+    data.u[i] = tau[i] - s.dot(data.pA[i]) - (tau_f ? (*tau_f)[i] : 0.0);
     const int p = model.parent[i];
     if (p < 0) continue;
-    const Matrix6d Ia = data.IA[i] - data.U[i] * data.U[i].transpose() / data.D[i];
-    const Vector6d pa = data.pA[i] + Ia * data.c_bias[i] + data.U[i] * (data.u[i] / data.D[i]);
-    data.IA[p] += congruence(data.X_up[i], Ia);
-    data.pA[p] += data.X_up[i].apply_transpose(pa);
+    // Ia = IA - U U^T / D, pa = pA + Ia c + U u / D
+    const Vector6d& c = data.c_bias[i];
+    data.pA[p].noalias() += data.pA[i] + data.IA[i] * c + U * ((data.u[i] - U.dot(c)) / data.D[i]);
+    data.IA[p] += data.IA[i];
+    data.IA[p].noalias() -= U * (U.transpose() / data.D[i]);
   }
   // pass 3: accelerations, base to tip
   const Vector6d a0 = detail::base_acceleration(model);
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    const int k = detail::axis_index(model.joint_type[i]);
     Vector6d& a = data.a[i];
-    a = data.X_up[i].apply(p < 0 ? a0 : data.a[p]) + data.c_bias[i];
+    a = (p < 0 ? a0 : data.a[p]) + data.c_bias[i];
     data.qdd[i] = (data.u[i] - data.U[i].dot(a)) / data.D[i];
-    a[k] += data.qdd[i];
+    a += data.s0[i] * data.qdd[i];
   }
 }
 

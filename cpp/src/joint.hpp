@@ -45,6 +45,32 @@ inline Transform joint_transform(const Model& model, int i, double qi) {
   return X;
 }
 
+/// Places body i at joint position qi (its parent placed before it): X_up[i] and the body's
+/// axes oR[i] and origin op[i] in base coordinates.
+inline void place_body(const Model& model, Data& data, int i, double qi) {
+  const int p = model.parent[i];
+  const Transform& X = data.X_up[i] = joint_transform(model, i, qi);
+  if (p < 0) {
+    data.oR[i] = X.E.transpose();
+    data.op[i] = X.r;
+  } else {
+    data.oR[i].noalias() = data.oR[p] * X.E.transpose();
+    data.op[i].noalias() = data.op[p] + data.oR[p] * X.r;
+  }
+}
+
+/// Joint i's motion subspace S_i in base coordinates (body i placed): [z; op x z] for a
+/// revolute joint about the axis z = oR[i] e_z through op[i], [0; z] for a prismatic one.
+inline Vector6d joint_axis_in_base(const Model& model, const Data& data, int i) {
+  const Vector3d z = data.oR[i].col(2);
+  Vector6d s;
+  if (model.joint_type[i] == JointType::Revolute)
+    s << z, data.op[i].cross(z);
+  else
+    s << Vector3d::Zero(), z;
+  return s;
+}
+
 /// The spatial acceleration of the base that stands for gravity: a_0 = [0; -g].
 inline Vector6d base_acceleration(const Model& model) {
   Vector6d a0;

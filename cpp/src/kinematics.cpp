@@ -7,17 +7,7 @@ namespace robodyn {
 void forward_kinematics(const Model& model, Data& data, const ConstVectorRef& q) {
   detail::check_size(model, q, "q");
   const double* q_tree = detail::to_tree(model, data, q, nullptr, nullptr).q;
-  for (int i = 0; i < model.nbodies(); ++i) {
-    const int p = model.parent[i];
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, q_tree[i]);
-    if (p < 0) {
-      data.oR[i] = X.E.transpose();
-      data.op[i] = X.r;
-    } else {
-      data.oR[i] = data.oR[p] * X.E.transpose();
-      data.op[i] = data.op[p] + data.oR[p] * X.r;
-    }
-  }
+  for (int i = 0; i < model.nbodies(); ++i) detail::place_body(model, data, i, q_tree[i]);
 }
 
 namespace {
