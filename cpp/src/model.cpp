@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 
 #include "format.hpp"
+#include "tree_copy.hpp"
 
 namespace robodyn {
 namespace {
@@ -235,6 +236,12 @@ int Model::add_frame(const std::string& name, const std::string& parent_name, co
   validate_placement("frame '" + name + "' placement", placement);
   frames.push_back(Frame{name, frames[f].body, compose(frames[f].placement, placement)});
   return static_cast<int>(frames.size()) - 1;
+}
+
+Model tree_model(const Model& model) {
+  Model tree = detail::copy_tree(model, [](Model&, int) {});
+  tree.end_effector = tree.frame_id(model.frames[model.end_effector].name);
+  return tree;
 }
 
 }  // namespace robodyn

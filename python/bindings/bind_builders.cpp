@@ -36,6 +36,10 @@ void bind_builders(py::module_& m) {
       },
       "xml"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a, "The same as urdf_load from URDF XML text.");
 
+  m.def("tree_model", &tree_model, "model"_a,
+        "The kinematic tree alone, one coordinate per joint (q_tree): bodies, frames, gravity and end effector, "
+        "without coordinate map, motors or friction.");
+
   py::native_enum<dh::Convention>(m, "DHConvention", "enum.Enum",
                                   "Standard (frame i at the far end of link i) or Modified (Craig).")
       .value("Standard", dh::Convention::Standard)

@@ -18,6 +18,7 @@ from typing import Optional
 
 import numpy as np
 
+from . import _core
 from .robot import Robot
 
 __all__ = ["Bound", "CouplingStructure", "Counterweight", "DynamicBounds", "GravityStructure", "ParallelogramDecoupling",
@@ -569,34 +570,88 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
     - c0: the larger of lambda_min(B_m) (M + B_m >= B_m; 0 without motors) and, without free
       coordinates, a branch and bound over the box with the derivative bounds D_j (_certified_k0).
 
-    A coordinate map (rotor bodies, couplings of tree joints) breaks the per-joint argument:
-    then c1..c7 = inf.
+    A coordinate map q_tree = T q + q0 (rotor bodies, couplings, the parallelogram): the
+    per-joint terms above for the tree (tree_model) over the box of q_tree that the box of q
+    spans, carried through M = T^T M_tree T + B_m and g = T^T g_tree (_mapped_terms); c4 and the
+    branch and bound as above from its D_j. Free coordinates with a map: c1..c7 = inf.
     """
     free = np.zeros(robot.dof, dtype=bool) if free is None else free
-    B = robot.reflected_inertia
-    c = {"k0": max(float(np.linalg.eigvalsh(B)[0]), 0.0)}
-    if robot._model.has_coordinate_map:
+    lam_B = np.linalg.eigvalsh(robot.reflected_inertia)
+    c = {"k0": max(float(lam_B[0]), 0.0)}
+    mapped = robot._model.has_coordinate_map
+    if mapped and free.any():
         return c | {k: np.inf for k in ("k1", "k2", "k3", "k4", "k5", "k6", "k7")}
+    terms, D = _mapped_terms(robot, lo, hi) if mapped else _tree_terms(robot, lo, hi, free)
+    c |= terms
+    c["k1"] += float(lam_B[-1])
+    if free.any():
+        return c | {"k4": np.inf, "k5": np.inf}
+    c["k0"] = max(c["k0"], _certified_k0(robot, lo, hi, D))
+    return c | {"k4": 1.5 * float(np.linalg.norm(D)), "k5": 0.0}
+
+
+def _tree_terms(robot: Robot, lo: np.ndarray, hi: np.ndarray, free: np.ndarray) -> tuple:
+    """({k1 (without B_m), k2, k3, k6, k7}, D) of certified_bounds for a tree without a map;
+    D (N,) is None with free coordinates."""
+    m_ii, g_i = _joint_terms(robot, lo, hi, free)
+    c1r = float(m_ii[0].sum())
+    terms = {"k1": c1r, "k2": float(m_ii[1].sum()), "k3": float(m_ii[2].sum()),
+             "k6": float(np.linalg.norm(g_i[0])), "k7": float(np.linalg.norm(g_i[1]))}
+    if free.any():
+        return terms, None
+    revolute = np.array(robot.joint_types) == "revolute"
+    with np.errstate(divide="ignore"):
+        D = np.where(_moves_M(robot), np.where(revolute, 2.0 * c1r, 8.0 * c1r / (hi - lo)), 0.0)
+    return terms, D
+
+
+def _joint_terms(robot: Robot, lo: np.ndarray, hi: np.ndarray, free: np.ndarray) -> tuple:
+    """Per joint i of a tree without a map: the bounds on m_ii (3, N: the constant, linear and
+    quadratic parts in ||d||) and on |g_i| (2, N: constant and linear parts) of certified_bounds."""
     m, _, iota = _body_inertias(robot)
     carries, rho, sigma = carried_distances(robot, lo, hi, free)
     revolute = np.array(robot.joint_types) == "revolute"
     mass = (carries * m).sum(axis=1)
-    m_ii = [np.where(revolute, (carries * (m * rho**2 + iota)).sum(axis=1), mass),
-            np.where(revolute, 2.0 * (m * rho * sigma).sum(axis=1), 0.0),
-            np.where(revolute, (m * sigma**2).sum(axis=1), 0.0)]
+    m_ii = np.array([np.where(revolute, (carries * (m * rho**2 + iota)).sum(axis=1), mass),
+                     np.where(revolute, 2.0 * (m * rho * sigma).sum(axis=1), 0.0),
+                     np.where(revolute, (m * sigma**2).sum(axis=1), 0.0)])
     g0 = np.linalg.norm(robot.gravity)
-    g_i = [g0 * np.where(revolute, (m * rho).sum(axis=1), mass), g0 * np.where(revolute, (m * sigma).sum(axis=1), 0.0)]
-    c1r = float(m_ii[0].sum())
-    c |= {"k1": c1r + float(np.linalg.eigvalsh(B)[-1]), "k2": float(m_ii[1].sum()), "k3": float(m_ii[2].sum()),
-          "k6": float(np.linalg.norm(g_i[0])), "k7": float(np.linalg.norm(g_i[1]))}
-    if free.any():
-        return c | {"k4": np.inf, "k5": np.inf}
-    depends = np.array([any(k in entry for row in coupling_structure(robot).depends_on for entry in row)
-                        for k in range(robot.dof)])
-    with np.errstate(divide="ignore"):
-        D = np.where(depends, np.where(revolute, 2.0 * c1r, 8.0 * c1r / (hi - lo)), 0.0)
-    c["k0"] = max(c["k0"], _certified_k0(robot, lo, hi, D))
-    return c | {"k4": 1.5 * float(np.linalg.norm(D)), "k5": 0.0}
+    g_i = g0 * np.array([np.where(revolute, (m * rho).sum(axis=1), mass), np.where(revolute, (m * sigma).sum(axis=1), 0.0)])
+    return m_ii, g_i
+
+
+def _moves_M(robot: Robot) -> np.ndarray:
+    """(N,) bool: M depends on q_k (coupling_structure)."""
+    depends_on = coupling_structure(robot).depends_on
+    return np.array([any(k in entry for row in depends_on for entry in row) for k in range(robot.dof)])
+
+
+def _mapped_terms(robot: Robot, lo: np.ndarray, hi: np.ndarray) -> tuple:
+    """_tree_terms of a robot with a coordinate map q_tree = T q + q0, from the per-joint terms
+    of its tree over the box of q_tree that the box lo..hi of q spans:
+
+    - ||M|| <= trace(T^T M_tree T) <= u^T |T T^T| u with u_l = sqrt(m_ll bound), as
+      |M_tree,lm| <= sqrt(m_ll m_mm) (M_tree positive semi-definite);
+    - ||g|| = ||T^T g_tree|| <= || |T|^T (|g_l| bounds) ||;
+    - along q_j, x^T M y (unit x, y) is a sum of exponentials of frequency at most sigma_j = 2
+      sum_l |T_lj| over the revolute tree coordinates that M depends on (Bernstein's inequality
+      for functions of exponential type: D_j = sigma_j c1), or a polynomial of degree 2 p_j in
+      q_j when q_j moves p_j prismatic ones (Markov: D_j = 8 p_j^2 c1 / (q_max,j - q_min,j));
+      when q_j moves both kinds no bound is certified (D_j = inf)."""
+    T, q0 = robot._model.coordinate_map, robot._model.coordinate_offset
+    tree = Robot._from_model(_core.tree_model(robot._model))
+    lo_tree = q0 + np.minimum(T * lo, T * hi).sum(axis=1)
+    hi_tree = q0 + np.maximum(T * lo, T * hi).sum(axis=1)
+    m_ii, g_i = _joint_terms(tree, lo_tree, hi_tree, np.zeros(tree.dof, dtype=bool))
+    u = np.sqrt(m_ii[0])
+    c1 = float(u @ np.abs(T @ T.T) @ u)
+    revolute = np.array(tree.joint_types) == "revolute"
+    moves = np.abs(T) * _moves_M(tree)[:, None]  # |T_lj| where M depends on q_tree,l
+    sigma = 2.0 * (moves * revolute[:, None]).sum(axis=0)
+    p = ((moves > 0) & ~revolute[:, None]).sum(axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        D = np.where(p == 0, sigma * c1, np.where(sigma == 0, 8.0 * p**2 * c1 / (hi - lo), np.inf))
+    return ({"k1": c1, "k2": 0.0, "k3": 0.0, "k6": float(np.linalg.norm(np.abs(T).T @ g_i[0])), "k7": 0.0}, D)
 
 
 def _certified_k0(robot: Robot, lo: np.ndarray, hi: np.ndarray, D: np.ndarray, budget: int = 20000,

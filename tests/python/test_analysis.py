@@ -301,11 +301,37 @@ def test_motors_raise_the_lower_bound():
     assert_ordered(b)
 
 
-def test_coordinate_maps_are_bounded_but_not_certified():
-    robot = rd.models.planar_2r().with_rotor_bodies([1e-4, 1e-4], [50.0, 50.0])
+def coupled_3r():
+    """A 3R arm whose third joint is driven through a differential: q_tree = T q + q0."""
+    robot = rd.models.articulated_3r()
+    T = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.5, 1.0]])
+    robot._model.set_coordinate_map(T, np.array([0.0, 0.1, -0.2]), robot.joint_names, robot._model.coordinate_limits)
+    return robot
+
+
+@pytest.mark.parametrize("name", ["rotor bodies", "parallelogram", "differential"])
+def test_certified_bounds_hold_with_coordinate_maps(name):
+    """Rotor bodies behind gears, the parallelogram's four links on two coordinates and a coupled
+    joint: the certified bounds come from the tree's over the box of q_tree; no sampled state
+    exceeds them."""
+    robot = {"rotor bodies": lambda: rd.models.planar_2r().with_rotor_bodies([1e-4, 1e-4], [50.0, 50.0]),
+             "parallelogram": rd.models.parallelogram, "differential": coupled_3r}[name]()
+    assert robot._model.has_coordinate_map
     b = analysis.dynamic_bounds(robot, samples=50)
-    assert np.isinf(b.k1.certified) and np.isinf(b.k4.certified) and np.isinf(b.k6.certified)
-    assert b.k1.estimate > 0.25
+    assert_ordered(b)
+    for k in (b.k1, b.k4, b.k6):
+        assert np.isfinite(k.certified)
+    assert b.k2.certified == b.k3.certified == b.k5.certified == b.k7.certified == 0.0
+    rng = np.random.default_rng(6)
+    Q = b.q_min + (b.q_max - b.q_min) * rng.random((300, robot.dof))
+    qd = rng.normal(size=(300, robot.dof))
+    eig = np.linalg.eigvalsh(robot.mass_matrix(Q))
+    gain = np.linalg.norm(robot.coriolis_matrix(Q, qd), 2, axis=(1, 2)) / np.linalg.norm(qd, axis=1)
+    assert 0.0 <= b.k0.certified <= eig[:, 0].min() and eig[:, -1].max() <= b.k1.certified
+    assert gain.max() <= b.k4.certified
+    assert np.linalg.norm(robot.gravity_torque(Q), axis=1).max() <= b.k6.certified
+    if name == "rotor bodies":  # M depends on q2 alone (the rotors are symmetric): a tight branch and bound
+        assert b.k0.certified >= 0.99 * b.k0.estimate
 
 
 def polar_rp(m1=2.0, lc1=0.3, I1=0.05, m2=1.5, c=0.2, I2=0.02):

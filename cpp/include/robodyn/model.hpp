@@ -160,6 +160,10 @@ class Model {
   Placement internal_placement_(int frame) const;  // frame placement in its body's internal frame
 };
 
+/// The kinematic tree of `model` alone, one coordinate per joint: bodies, frames, gravity and end
+/// effector, without coordinate map, motors or friction (q_tree of `model` are its coordinates).
+Model tree_model(const Model& model);
+
 /// Throws ModelError unless the inertial parameters are physical: finite, mass >= 0,
 /// inertia symmetric, positive semi-definite and obeying the triangle inequalities of
 /// principal moments (rods, point masses and massless links pass).
