@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "aba_leading.hpp"
+#include "algorithms.hpp"
 #include "joint.hpp"
 #include "robodyn/crba.hpp"
 #include "robodyn/friction.hpp"
@@ -76,14 +76,37 @@ const VectorXd& forward_dynamics(const Model& model, Data& data, const ConstVect
                                  const ConstVectorRef& tau) {
   detail::check_size(model, tau, "tau");
   crba(model, data, q);
-  nonlinear_effects(model, data, q, qd);
+  detail::nonlinear_effects_placed(model, data, q, qd);
+  data.qdd = tau - data.nle;
+  if (model.has_friction()) data.qdd -= friction_torque(model, data, qd);
+  if (model.is_tree()) {
+    detail::factor_tree(model, data);
+    detail::solve_tree(model, data, data.qdd);
+    return data.qdd;
+  }
   data.llt.compute(data.M);
   if (data.llt.info() != Eigen::Success)
     throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
-  data.qdd = tau - data.nle;
-  if (model.has_friction()) data.qdd -= friction_torque(model, data, qd);
   data.llt.solveInPlace(data.qdd);
   return data.qdd;
 }
+
+namespace detail {
+
+void factor_tree(const Model& model, Data& data) {
+  MatrixXd& H = data.M_ldl;
+  H = data.M;
+  for (int k = model.nbodies() - 1; k >= 0; --k) {
+    if (!(H(k, k) > 0.0))
+      throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+    for (int i = model.parent[k]; i >= 0; i = model.parent[i]) {
+      const double a = H(k, i) / H(k, k);
+      for (int j = i; j >= 0; j = model.parent[j]) H(i, j) -= a * H(k, j);
+      H(k, i) = a;
+    }
+  }
+}
+
+}  // namespace detail
 
 }  // namespace robodyn

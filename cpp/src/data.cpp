@@ -33,6 +33,7 @@ Data::Data(const Model& model) {
   M_held = MatrixXd::Zero(N, N);
   tau_net = VectorXd::Zero(N);
   f_hold = VectorXd::Zero(N);
+  M_ldl = MatrixXd::Zero(N, N);
   llt.compute(MatrixXd::Zero(N, N));  // sized, status set (LLT(N) leaves it unset); stops at the first pivot
   s0.assign(n, Vector6d::Zero());
   sdot0.assign(n, Vector6d::Zero());

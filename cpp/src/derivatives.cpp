@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "algorithms.hpp"
 #include "base_frame.hpp"
 #include "robodyn/aba.hpp"
 #include "robodyn/crba.hpp"
@@ -153,11 +154,14 @@ InverseDynamicsDerivatives coriolis_derivatives(const Model& model, Data& data, 
 
 ForwardDynamicsDerivatives forward_dynamics_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
                                                         const ConstVectorRef& qd, const ConstVectorRef& tau) {
-  forward_dynamics(model, data, q, qd, tau);  // qdd, and M's Cholesky factor in data.llt
+  forward_dynamics(model, data, q, qd, tau);  // qdd, and M's factor (tree LDL or Cholesky)
   rnea_derivatives(model, data, q, qd, data.qdd);
   // M^-1 by one solve, then two products (faster than two more solves)
   data.dqdd_dtau.setIdentity();
-  data.llt.solveInPlace(data.dqdd_dtau);
+  if (model.is_tree())
+    detail::solve_tree(model, data, data.dqdd_dtau);
+  else
+    data.llt.solveInPlace(data.dqdd_dtau);
   data.dqdd_dq.noalias() = -data.dqdd_dtau * data.dtau_dq;
   data.dqdd_dqd.noalias() = -data.dqdd_dtau * data.dtau_dqd;
   return {data.dqdd_dq, data.dqdd_dqd, data.dqdd_dtau};

@@ -6,7 +6,7 @@
 
 #include "robodyn/aba.hpp"
 #include "robodyn/energy.hpp"
-#include "aba_leading.hpp"
+#include "algorithms.hpp"
 #include "format.hpp"
 #include "tree_copy.hpp"
 

@@ -1,5 +1,6 @@
 #include "robodyn/rnea.hpp"
 
+#include "algorithms.hpp"
 #include "joint.hpp"
 #include "robodyn/friction.hpp"
 
@@ -7,8 +8,10 @@ namespace robodyn {
 namespace {
 
 // Newton-Euler passes over the tree writing joint forces into `tau` (RBDA Table 5.1). A null
-// qd or qdd stands for zero; `with_gravity` gives the base the acceleration -g.
-void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bool with_gravity, VectorXd& tau) {
+// qd or qdd stands for zero; `with_gravity` gives the base the acceleration -g; `placed`: the
+// joint transforms X_up of s.q are already in data.
+void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bool with_gravity, VectorXd& tau,
+                  bool placed = false) {
   const Vector6d a0 = with_gravity ? detail::base_acceleration(model) : Vector6d::Zero();
   const double* qd = s.qd;
   const double* qdd = s.qdd;
@@ -16,7 +19,7 @@ void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bo
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]);
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, s.q[i]);
+    const Transform& X = placed ? data.X_up[i] : (data.X_up[i] = detail::joint_transform(model, i, s.q[i]));
     Vector6d& v = data.v[i];
     Vector6d& a = data.a[i];
     if (p < 0) {
@@ -72,13 +75,13 @@ void tree_gravity(const Model& model, Data& data, const double* q, VectorXd& g) 
 
 // T^T tau_tree(q, qd, qdd) into `out` (N): the rigid-body terms in the coordinates q
 void rigid_forces(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
-                  bool with_gravity, VectorXd& out) {
+                  bool with_gravity, VectorXd& out, bool placed = false) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
   if (!model.has_coordinate_map()) {
-    newton_euler(model, data, s, with_gravity, out);
+    newton_euler(model, data, s, with_gravity, out, placed);
     return;
   }
-  newton_euler(model, data, s, with_gravity, data.tau_tree);
+  newton_euler(model, data, s, with_gravity, data.tau_tree, placed);
   out.noalias() = model.T.transpose() * data.tau_tree;
 }
 
@@ -121,5 +124,14 @@ const VectorXd& nonlinear_effects(const Model& model, Data& data, const ConstVec
   rigid_forces(model, data, q, qd.data(), nullptr, true, data.nle);
   return data.nle;
 }
+
+namespace detail {
+
+void nonlinear_effects_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
+  check_size(model, qd, "qd");
+  rigid_forces(model, data, q, qd.data(), nullptr, true, data.nle, true);
+}
+
+}  // namespace detail
 
 }  // namespace robodyn
