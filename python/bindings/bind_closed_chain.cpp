@@ -68,11 +68,8 @@ void def_chain_function(py::module_& m, const char* name, std::index_sequence<I.
         dims.insert(dims.begin(), T);
         py::array_t<double> out = new_array(dims);
         double* y = out.mutable_data();
-        {
-          py::gil_scoped_release release;
-          ClosedChainData data(chain);
-          for (Index t = 0; t < T; ++t) store(eval(chain, data, row(I, t)...), y, t);
-        }
+        for_each_sample<ClosedChainData>(chain, T,
+                                         [&](ClosedChainData& data, Index t) { store(eval(chain, data, row(I, t)...), y, t); });
         return out;
       },
       py::arg("chain"), py::arg(in[I].name)..., batch_doc(doc).c_str());

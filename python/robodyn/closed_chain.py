@@ -20,6 +20,7 @@ from typing import Any, Optional, Sequence
 import numpy as np
 
 from . import _core
+from . import parallel as _parallel
 from ._arrays import real_array, require_finite, samples
 from .robot import Robot
 
@@ -58,7 +59,8 @@ class ClosedChainRobot:
     tolerance: Newton's |phi| bound relative to the length scale of the mechanism.
 
     q_act, qd_act, tau_act: (n_a,) or (T, n_a); q, qd of the tree: (N,) or (T, N); the state of
-    simulate is the tree's x = [q, qd] (2N).
+    simulate is the tree's x = [q, qd] (2N). Every method that takes a batch takes `threads` (as
+    Robot's: None is the default of robodyn.set_num_threads; the results do not depend on it).
     """
 
     def __init__(self, tree: Robot, loops: Sequence, actuated: Optional[Sequence] = None,
@@ -179,11 +181,15 @@ class ClosedChainRobot:
 
     # ---- evaluation ----
 
-    def _evaluate(self, single: Any, batch: Any, x: Any, *args: Any) -> Any:
-        """single(chain, data, x, ...) for (n,), batch(chain, x, ...) for (T, n)."""
-        if np.ndim(x) == 2:
+    def _evaluate(self, single: Any, batch: Any, x: Any, *args: Any, threads: Optional[int] = None) -> Any:
+        """single(chain, data, x, ...) for (n,), batch(chain, x, ...) for (T, n) in `threads` threads
+        (None: the default of robodyn.parallel)."""
+        if np.ndim(x) != 2:
+            return single(self._chain, self._data, x, *args)
+        if threads is None:
             return batch(self._chain, x, *args)
-        return single(self._chain, self._data, x, *args)
+        with _parallel.threads(threads):
+            return batch(self._chain, x, *args)
 
     def _rest(self, q_act: Any) -> np.ndarray:
         """Zero velocities (n_a,) or (T, n_a) for q_act: of the right size, so that errors name q_act."""
@@ -194,57 +200,58 @@ class ClosedChainRobot:
 
     # tree configurations
 
-    def loop_residual(self, q: Any) -> np.ndarray:
+    def loop_residual(self, q: Any, threads: Optional[int] = None) -> np.ndarray:
         """phi(q): the loop-closure error (m,) or (T, m) of tree configurations q."""
-        return self._evaluate(_core.loop_residual, _core.loop_residual_batch, q)
+        return self._evaluate(_core.loop_residual, _core.loop_residual_batch, q, threads=threads)
 
-    def loop_error(self, x: Any) -> Any:
+    def loop_error(self, x: Any, threads: Optional[int] = None) -> Any:
         """max |phi| of a tree configuration q (N,) or state x (2N,), or of each row of (T, N) or
         (T, 2N) (a simulation's res.x): a float or (T,)."""
         x, N = real_array(x, "x"), self.tree_dof
         if x.ndim not in (1, 2) or x.shape[-1] not in (N, 2 * N):
             raise ValueError(f"x has shape {x.shape}, expected ({N},) or ({2 * N},), or (T, {N}) or (T, {2 * N})")
         require_finite(x, "x")
-        return np.abs(self.loop_residual(x[..., :N])).max(axis=-1)
+        return np.abs(self.loop_residual(x[..., :N], threads=threads)).max(axis=-1)
 
-    def loop_jacobian(self, q: Any) -> np.ndarray:
+    def loop_jacobian(self, q: Any, threads: Optional[int] = None) -> np.ndarray:
         """K(q) = dphi/dq: (m, N) or (T, m, N)."""
-        return self._evaluate(_core.loop_jacobian, _core.loop_jacobian_batch, q)
+        return self._evaluate(_core.loop_jacobian, _core.loop_jacobian_batch, q, threads=threads)
 
-    def loop_acceleration_bias(self, q: Any, qd: Any) -> np.ndarray:
+    def loop_acceleration_bias(self, q: Any, qd: Any, threads: Optional[int] = None) -> np.ndarray:
         """Kdot qd: (m,) or (T, m), phi'' = K qdd + Kdot qd."""
-        return self._evaluate(_core.loop_acceleration_bias, _core.loop_acceleration_bias_batch, q, qd)
+        return self._evaluate(_core.loop_acceleration_bias, _core.loop_acceleration_bias_batch, q, qd, threads=threads)
 
-    def velocity_map(self, q: Any) -> np.ndarray:
+    def velocity_map(self, q: Any, threads: Optional[int] = None) -> np.ndarray:
         """W = dq/dq_a at closed configurations q: (N, n_a) or (T, N, n_a); qd = W qd_a."""
-        return self._evaluate(_core.velocity_map, _core.velocity_map_batch, q)
+        return self._evaluate(_core.velocity_map, _core.velocity_map_batch, q, threads=threads)
 
-    def constrained_dynamics(self, q: Any, qd: Any, tau_act: Any) -> tuple:
+    def constrained_dynamics(self, q: Any, qd: Any, tau_act: Any, threads: Optional[int] = None) -> tuple:
         """(qdd, loop forces) of the tree at any state (q, qd) under tau_act: qdd (N,) and lambda (m,)
         with M qdd + h = S tau_a + K^T lambda and K qdd = -Kdot qd - 2 alpha K qd - beta^2 phi (KKT,
         Baumgarte). What simulate integrates. Batches (T, N) give qdd only."""
         if np.ndim(q) == 2:
-            return _core.closed_chain_dynamics_batch(self._chain, q, qd, tau_act)
+            return self._evaluate(None, _core.closed_chain_dynamics_batch, q, qd, tau_act, threads=threads)
         qdd = _core.closed_chain_dynamics(self._chain, self._data, q, qd, tau_act)
         return qdd, self._data.loop_forces
 
-    def energy(self, x: Any) -> Any:
+    def energy(self, x: Any, threads: Optional[int] = None) -> Any:
         """Kinetic + potential energy of tree states x = [q, qd]: (2N,) -> float, (T, 2N) -> (T,)."""
         x = samples(x, "x", 2 * self.tree_dof)
         q, qd = x[..., :self.tree_dof], x[..., self.tree_dof:]
-        return self.tree.kinetic_energy(q, qd) + self.tree.potential_energy(q)
+        return self.tree.kinetic_energy(q, qd, threads=threads) + self.tree.potential_energy(q, threads=threads)
 
     # independent coordinates
 
-    def solve_positions(self, q_act: Any, q_guess: Any = None) -> np.ndarray:
+    def solve_positions(self, q_act: Any, q_guess: Any = None, threads: Optional[int] = None) -> np.ndarray:
         """The tree configuration q (N,) or (T, N) that closes the loops with q_act."""
-        return self._evaluate(_core.solve_positions, _core.solve_positions_batch, q_act, self._guess(q_guess))
+        return self._evaluate(_core.solve_positions, _core.solve_positions_batch, q_act, self._guess(q_guess),
+                              threads=threads)
 
-    def state(self, q_act: Any, qd_act: Any = None, q_guess: Any = None) -> np.ndarray:
+    def state(self, q_act: Any, qd_act: Any = None, q_guess: Any = None, threads: Optional[int] = None) -> np.ndarray:
         """The closed tree state x = [q, W qd_act] (2N,) or (T, 2N): an initial state for simulate
         (qd_act default zero)."""
         qd_act = self._rest(q_act) if qd_act is None else qd_act
-        return self._evaluate(_core.assemble, _core.assemble_batch, q_act, qd_act, self._guess(q_guess))
+        return self._evaluate(_core.assemble, _core.assemble_batch, q_act, qd_act, self._guess(q_guess), threads=threads)
 
     def actuated_state(self, x: Any) -> np.ndarray:
         """[q_a, qd_a] (2 n_a,) or (T, 2 n_a) of tree states x (2N,) or (T, 2N)."""
@@ -252,37 +259,39 @@ class ClosedChainRobot:
         a = np.array(self.actuated)
         return np.concatenate([x[..., a], x[..., self.tree_dof + a]], axis=-1)
 
-    def mass_matrix(self, q_act: Any, q_guess: Any = None) -> np.ndarray:
+    def mass_matrix(self, q_act: Any, q_guess: Any = None, threads: Optional[int] = None) -> np.ndarray:
         """The closed-chain inertia matrix W^T M W: (n_a, n_a) or (T, n_a, n_a)."""
         return self._evaluate(_core.closed_chain_mass_matrix, _core.closed_chain_mass_matrix_batch, q_act,
-                              self._guess(q_guess))
+                              self._guess(q_guess), threads=threads)
 
-    def forward_dynamics(self, q_act: Any, qd_act: Any, tau_act: Any, q_guess: Any = None) -> np.ndarray:
+    def forward_dynamics(self, q_act: Any, qd_act: Any, tau_act: Any, q_guess: Any = None,
+                         threads: Optional[int] = None) -> np.ndarray:
         """qdd_a (n_a,) or (T, n_a): W^T M W qdd_a = tau_act - W^T (c + g + tau_f + M Wdot qd_a)."""
         return self._evaluate(_core.closed_chain_forward_dynamics, _core.closed_chain_forward_dynamics_batch, q_act,
-                              qd_act, tau_act, self._guess(q_guess))
+                              qd_act, tau_act, self._guess(q_guess), threads=threads)
 
-    def inverse_dynamics(self, q_act: Any, qd_act: Any, qdd_act: Any, q_guess: Any = None) -> np.ndarray:
+    def inverse_dynamics(self, q_act: Any, qd_act: Any, qdd_act: Any, q_guess: Any = None,
+                         threads: Optional[int] = None) -> np.ndarray:
         """The actuator torques tau_act (n_a,) or (T, n_a) of the motion (q_act, qd_act, qdd_act)."""
         return self._evaluate(_core.closed_chain_inverse_dynamics, _core.closed_chain_inverse_dynamics_batch, q_act,
-                              qd_act, qdd_act, self._guess(q_guess))
+                              qd_act, qdd_act, self._guess(q_guess), threads=threads)
 
-    def gravity_torque(self, q_act: Any, q_guess: Any = None) -> np.ndarray:
+    def gravity_torque(self, q_act: Any, q_guess: Any = None, threads: Optional[int] = None) -> np.ndarray:
         """g_a = W^T g (n_a,) or (T, n_a): the actuator torques that hold the mechanism at rest."""
         zero = self._rest(q_act)
-        return self.inverse_dynamics(q_act, zero, zero, q_guess)
+        return self.inverse_dynamics(q_act, zero, zero, q_guess, threads=threads)
 
-    def coriolis(self, q_act: Any, qd_act: Any, q_guess: Any = None) -> np.ndarray:
+    def coriolis(self, q_act: Any, qd_act: Any, q_guess: Any = None, threads: Optional[int] = None) -> np.ndarray:
         """c_a = W^T (c + M Wdot qd_a) (n_a,) or (T, n_a), quadratic in qd_a (friction-free robots)."""
         zero = self._rest(q_act)
-        return (self.inverse_dynamics(q_act, qd_act, zero, q_guess)
-                - self.inverse_dynamics(q_act, zero, zero, q_guess))
+        return (self.inverse_dynamics(q_act, qd_act, zero, q_guess, threads=threads)
+                - self.inverse_dynamics(q_act, zero, zero, q_guess, threads=threads))
 
-    def kinetic_energy(self, q_act: Any, qd_act: Any, q_guess: Any = None) -> Any:
+    def kinetic_energy(self, q_act: Any, qd_act: Any, q_guess: Any = None, threads: Optional[int] = None) -> Any:
         """1/2 qd_a^T W^T M W qd_a: a float or (T,)."""
-        x = self.state(q_act, qd_act, q_guess)
-        return self.tree.kinetic_energy(x[..., :self.tree_dof], x[..., self.tree_dof:])
+        x = self.state(q_act, qd_act, q_guess, threads=threads)
+        return self.tree.kinetic_energy(x[..., :self.tree_dof], x[..., self.tree_dof:], threads=threads)
 
-    def potential_energy(self, q_act: Any, q_guess: Any = None) -> Any:
+    def potential_energy(self, q_act: Any, q_guess: Any = None, threads: Optional[int] = None) -> Any:
         """U of the closed configuration: a float or (T,)."""
-        return self.tree.potential_energy(self.solve_positions(q_act, q_guess))
+        return self.tree.potential_energy(self.solve_positions(q_act, q_guess, threads=threads), threads=threads)

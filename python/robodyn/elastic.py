@@ -21,6 +21,7 @@ from typing import Any, Callable, NamedTuple, Optional
 import numpy as np
 
 from . import _core
+from . import parallel as _parallel
 from ._arrays import finite_vector, real_array, require_finite
 from .robot import Robot
 
@@ -104,7 +105,8 @@ class ElasticJointRobot:
     The state is x = [q, theta, qd, thetad] (4N), theta the motor positions after the gears.
     ``model`` (the attribute) is the 2N-coordinate Robot of (q, theta): its mass matrix, gravity,
     energies and friction (coordinates q then theta) are those of the elastic model; ``rigid`` is
-    the robot it was built from.
+    the robot it was built from. dynamics, energy and linearize take batches (T, 4N) and
+    `threads` (as Robot's methods).
     """
 
     def __init__(self, robot: Robot, stiffness: Any, motor_inertia: Any, damping: Any = None, model: str = "reduced",
@@ -174,20 +176,25 @@ class ElasticJointRobot:
             self._data = _core.ElasticData(self._core_model)
         return self._data
 
-    def _evaluate(self, single: Callable, batch: Callable, x: Any, *args: Any) -> Any:
-        if np.ndim(x) == 2:
+    def _evaluate(self, single: Callable, batch: Callable, x: Any, *args: Any, threads: Optional[int] = None) -> Any:
+        """single(model, data, elastic, x, ...) for x (4N,), batch(model, elastic, x, ...) for (T, 4N) in
+        `threads` threads (None: the default of robodyn.parallel)."""
+        if np.ndim(x) != 2:
+            return single(self._core_model, self._workspace(), self._elastic, x, *args)
+        if threads is None:
             return batch(self._core_model, self._elastic, x, *args)
-        return single(self._core_model, self._workspace(), self._elastic, x, *args)
+        with _parallel.threads(threads):
+            return batch(self._core_model, self._elastic, x, *args)
 
-    def dynamics(self, x: Any, tau: Any) -> np.ndarray:
+    def dynamics(self, x: Any, tau: Any, threads: Optional[int] = None) -> np.ndarray:
         """xdot = [qd, thetad, qdd, thetadd] at x = [q, theta, qd, thetad] under motor torques tau:
         (4N,) for x (4N,) and tau (N,), or (T, 4N) for (T, 4N) and (T, N)."""
-        return self._evaluate(_core.elastic_dynamics, _core.elastic_dynamics_batch, x, tau)
+        return self._evaluate(_core.elastic_dynamics, _core.elastic_dynamics_batch, x, tau, threads=threads)
 
-    def energy(self, x: Any) -> Any:
+    def energy(self, x: Any, threads: Optional[int] = None) -> Any:
         """E = 1/2 v^T M v + U(q) + 1/2 (q - theta)^T K (q - theta), v = (qd, thetad): a float or
         (T,). dE/dt = thetad^T tau - (qd - thetad)^T D (qd - thetad) without friction."""
-        return self._evaluate(_core.elastic_energy, _core.elastic_energy_batch, x)
+        return self._evaluate(_core.elastic_energy, _core.elastic_energy_batch, x, threads=threads)
 
     # ---- static equilibrium ----
 
@@ -258,7 +265,7 @@ class ElasticJointRobot:
         G = np.diag(gains)
         return np.block([[G, -G], [-G, G]])
 
-    def linearize(self, x: Any, tau: Any = None) -> tuple:
+    def linearize(self, x: Any, tau: Any = None, threads: Optional[int] = None) -> tuple:
         """(A, B), (4N, 4N) and (4N, N), of xdot = dynamics(x, tau) linearized at the state
         x = [q, theta, qd, thetad] under the motor torques tau (N,): exact, from the analytic
         forward dynamics derivatives of the 2N-coordinate model (z = (q, theta)) and the springs
@@ -287,7 +294,7 @@ class ElasticJointRobot:
         # the generalized force on (q, theta): springs, dampers and the motor torques
         u = -z @ Ks.T - zd @ Ds.T
         u[..., N:] += tau
-        dz, dzd, Minv = self.model.forward_dynamics_derivatives(z, zd, u)
+        dz, dzd, Minv = self.model.forward_dynamics_derivatives(z, zd, u, threads=threads)
         A = np.zeros(x.shape[:-1] + (4 * N, 4 * N))
         A[..., : 2 * N, 2 * N:] = np.eye(2 * N)
         A[..., 2 * N:, : 2 * N] = dz - Minv @ Ks

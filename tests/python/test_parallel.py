@@ -12,6 +12,7 @@ import robodyn as rd
 from robodyn import _core
 
 from batch_calls import as_arrays, assert_same_bits, batch_functions, batch_inputs
+from test_closed_chains import FIVE_BAR, five_bar_urdf
 
 SAMPLES = (0, 1, 2, 5, 101)
 THREADS = (1, 2, 3)
@@ -89,6 +90,37 @@ def test_robot_methods_take_threads(robot):
         assert_same_bits(f(*args, threads=3), f(*args), method)
     ts, ts3 = robot.task_space(Q, QD, damping=0.1), robot.task_space(Q, QD, damping=0.1, threads=2)
     assert np.array_equal(ts.inertia, ts3.inertia) and np.array_equal(ts.mu, ts3.mu)
+
+
+@pytest.fixture(scope="module")
+def five_bar():
+    return rd.Robot.from_urdf(five_bar_urdf(FIVE_BAR), gravity=(0.0, -9.81, 0.0), loops=[("link3_tip", "link4_tip")])
+
+
+def test_closed_chain_batches_do_not_depend_on_threads(five_bar):
+    """Every _core batch function of a closed chain, through the ClosedChainRobot methods."""
+    assert {"solve_positions_batch", "closed_chain_dynamics_batch"} <= set(batch_functions("chain"))
+    rng = np.random.default_rng(7)
+    q_act = np.array([2.0, 1.0]) + rng.uniform(-0.1, 0.1, (41, 2))
+    qd_act, tau_act = rng.normal(size=(41, 2)), rng.normal(size=(41, 2))
+    x = five_bar.state(q_act, qd_act)
+    q, qd = x[:, :five_bar.tree_dof], x[:, five_bar.tree_dof:]
+    for method, args in [("solve_positions", (q_act,)), ("state", (q_act, qd_act)), ("loop_residual", (q,)),
+                         ("loop_jacobian", (q,)), ("loop_acceleration_bias", (q, qd)), ("velocity_map", (q,)),
+                         ("constrained_dynamics", (q, qd, tau_act)), ("mass_matrix", (q_act,)),
+                         ("forward_dynamics", (q_act, qd_act, tau_act)), ("inverse_dynamics", (q_act, qd_act, tau_act)),
+                         ("gravity_torque", (q_act,)), ("coriolis", (q_act, qd_act)), ("kinetic_energy", (q_act, qd_act)),
+                         ("potential_energy", (q_act,)), ("energy", (x,)), ("loop_error", (x,))]:
+        f = getattr(five_bar, method)
+        assert_same_bits(f(*args, threads=3), f(*args, threads=1), method)
+
+
+def test_elastic_methods_take_threads(elastic):
+    rng = np.random.default_rng(8)
+    x, tau = rng.uniform(-1.0, 1.0, (23, 4 * elastic.dof)), rng.uniform(-1.0, 1.0, (23, elastic.dof))
+    for method, args in [("dynamics", (x, tau)), ("energy", (x,)), ("linearize", (x, tau))]:
+        f = getattr(elastic, method)
+        assert_same_bits(f(*args, threads=2), f(*args), method)
 
 
 def test_empty_batches(robot):
