@@ -280,7 +280,8 @@ class DynamicBounds:
     read as the norm of those alone, at 0 in q_min and q_max). Without unlimited prismatic
     joints the growth terms vanish: k2 = k3 = k5 = k7 = 0. M is quadratic, S at most quadratic
     and g affine in those coordinates; k5_quadratic is zero unless a revolute joint sits between
-    two of them (then the lecture's linear form of the S bound does not hold)."""
+    two of them (then the lecture's linear form of the S bound does not hold). The certified S
+    bound is k4 + k5 ||q|| + k5_quadratic_certified ||q||^2 (see certified_bounds)."""
 
     k0: Bound
     k1: Bound
@@ -294,6 +295,7 @@ class DynamicBounds:
     q_max: np.ndarray
     free: np.ndarray
     k5_quadratic: float = 0.0
+    k5_quadratic_certified: float = 0.0
 
     def __str__(self) -> str:
         rows = [("k0", "min lambda_min(M)", self.k0), ("k1", "max lambda_max(M)", self.k1),
@@ -305,6 +307,8 @@ class DynamicBounds:
                          f"{b.certified:.6g})" for k, what, b in rows)
         if self.k5_quadratic > 0.0:
             text += f"\n||S|| / ||qd|| also grows quadratically: {self.k5_quadratic:.6g} ||q||^2"
+        if self.k5_quadratic_certified > 0.0:
+            text += f"\ncertified ||S|| / ||qd|| <= k4 + k5 ||q|| + {self.k5_quadratic_certified:.6g} ||q||^2"
         return text
 
 
@@ -502,7 +506,8 @@ def dynamic_bounds(robot: Robot, q_min=None, q_max=None, samples: int = 200, see
     return DynamicBounds(Bound(-k0, c["k0"], q0), Bound(k1, c["k1"], q1), Bound(k2[0], c["k2"], k2[1], k2[2]),
                          Bound(k3[0], c["k3"], k3[1], k3[2]), Bound(k4, c["k4"], q4),
                          Bound(k5[0], c["k5"], k5[1], k5[2]), Bound(k6, c["k6"], q6),
-                         Bound(k7[0], c["k7"], k7[1], k7[2]), lo, hi, free, float(k5_quadratic))
+                         Bound(k7[0], c["k7"], k7[1], k7[2]), lo, hi, free, float(k5_quadratic),
+                         c["k5_quadratic"])
 
 
 def _body_inertias(robot: Robot) -> tuple:
@@ -566,11 +571,16 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
       by c1r = trace bound, so ||dM/dq_j|| <= D_j = 2 c1r (Bernstein) or 8 c1r / (q_max,j -
       q_min,j) (Markov), 0 when M does not depend on q_j (coupling_structure); S = Mdot/2 + (X -
       X^T)/2 with the columns X e_j = dM/dq_j qd gives ||S|| <= 1.5 sqrt(sum_j D_j^2) ||qd||:
-      c4 (c5 = 0). With free coordinates Markov's bound does not apply: c4 = c5 = inf;
+      c4 (c5 = 0). With free coordinates d the same holds with D_j = D_j0 + D_j1 ||d|| + D_j2
+      ||d||^2: the sup of ||M|| in q_j is c1 + c2 ||d|| + c3 ||d||^2 (times 2 or 8 / (q_max,j -
+      q_min,j) as above), and along a free coordinate x^T M y is a quadratic p(s) with |p(s)| <=
+      a + b |s| + c s^2 (a = c1 + c2 ||d|| + c3 ||d||^2, b = c2 + 2 c3 ||d||, c = c3), so
+      |p'(0)| <= (p(t) - p(-t)) / 2t <= b + 2 sqrt(a c) <= 2 c2 + 2 sqrt(c1 c3) + 5 c3 ||d||:
+      c4, c5 and c5_quadratic from the norms of D_0, D_1, D_2;
     - c0: the larger of lambda_min(B_m) (M + B_m >= B_m; 0 without motors) and, without free
       coordinates, a branch and bound over the box with the derivative bounds D_j (_certified_k0).
 
-    A coordinate map q_tree = T q + q0 (rotor bodies, couplings, the parallelogram): the
+    Returns k0..k7 and k5_quadratic. A coordinate map q_tree = T q + q0 (rotor bodies, couplings, the parallelogram): the
     per-joint terms above for the tree (tree_model) over the box of q_tree that the box of q
     spans, carried through M = T^T M_tree T + B_m and g = T^T g_tree (_mapped_terms); c4 and the
     branch and bound as above from its D_j. Free coordinates with a map: c1..c7 = inf.
@@ -580,14 +590,32 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
     c = {"k0": max(float(lam_B[0]), 0.0)}
     mapped = robot._model.has_coordinate_map
     if mapped and free.any():
-        return c | {k: np.inf for k in ("k1", "k2", "k3", "k4", "k5", "k6", "k7")}
+        return c | {k: np.inf for k in ("k1", "k2", "k3", "k4", "k5", "k6", "k7", "k5_quadratic")}
     terms, D = _mapped_terms(robot, lo, hi) if mapped else _tree_terms(robot, lo, hi, free)
     c |= terms
-    c["k1"] += float(lam_B[-1])
     if free.any():
-        return c | {"k4": np.inf, "k5": np.inf}
+        D0, D1, D2 = _free_derivative_bounds(robot, lo, hi, free, terms)
+        c["k1"] += float(lam_B[-1])
+        return c | {"k4": 1.5 * float(np.linalg.norm(D0)), "k5": 1.5 * float(np.linalg.norm(D1)),
+                    "k5_quadratic": 1.5 * float(np.linalg.norm(D2))}
+    c["k1"] += float(lam_B[-1])
     c["k0"] = max(c["k0"], _certified_k0(robot, lo, hi, D))
-    return c | {"k4": 1.5 * float(np.linalg.norm(D)), "k5": 0.0}
+    return c | {"k4": 1.5 * float(np.linalg.norm(D)), "k5": 0.0, "k5_quadratic": 0.0}
+
+
+def _free_derivative_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free: np.ndarray, terms: dict) -> tuple:
+    """(D0, D1, D2), (N,) each: ||dM/dq_j|| <= D0_j + D1_j ||d|| + D2_j ||d||^2 for every value of
+    the free coordinates d, from the certified ||M|| <= c1 + c2 ||d|| + c3 ||d||^2 (terms without
+    B_m): Bernstein (revolute), Markov (limited prismatic), the quadratic argument (free)."""
+    c1, c2, c3 = terms["k1"], terms["k2"], terms["k3"]
+    revolute = np.array(robot.joint_types) == "revolute"
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(revolute, 2.0, np.where(free, 0.0, 8.0 / (hi - lo)))
+    moves = _moves_M(robot)
+    D0 = np.where(moves, np.where(free, 2.0 * c2 + 2.0 * np.sqrt(c1 * c3), scale * c1), 0.0)
+    D1 = np.where(moves, np.where(free, 5.0 * c3, scale * c2), 0.0)
+    D2 = np.where(moves, np.where(free, 0.0, scale * c3), 0.0)
+    return D0, D1, D2
 
 
 def _tree_terms(robot: Robot, lo: np.ndarray, hi: np.ndarray, free: np.ndarray) -> tuple:

@@ -345,6 +345,13 @@ def polar_rp(m1=2.0, lc1=0.3, I1=0.05, m2=1.5, c=0.2, I2=0.02):
     return robot
 
 
+def assert_s_certified(robot, b, Q, d, rng):
+    """||S(q, qd)|| / ||qd|| <= k4 + k5 ||d|| + k5_quadratic_certified ||d||^2 at the samples Q."""
+    qd = rng.normal(size=Q.shape)
+    gain = np.linalg.norm(robot.coriolis_matrix(Q, qd), 2, axis=(1, 2)) / np.linalg.norm(qd, axis=1)
+    assert np.all(gain <= b.k4.certified + b.k5.certified * d + b.k5_quadratic_certified * d**2)
+
+
 def test_unlimited_prismatic_growth_terms_match_the_closed_forms():
     m1, lc1, I1, m2, c, I2, g0 = 2.0, 0.3, 0.05, 1.5, 0.2, 0.02, 9.81
     b = analysis.dynamic_bounds(polar_rp(m1, lc1, I1, m2, c, I2))
@@ -365,13 +372,13 @@ def test_unlimited_prismatic_growth_terms_match_the_closed_forms():
     np.testing.assert_allclose([b.k4.estimate, b.k5.estimate], [m2 * c * gain, m2 * gain], rtol=1e-6)
     assert b.k5_quadratic == 0.0
     assert_ordered(b)
-    for k in (b.k1, b.k2, b.k3, b.k6, b.k7):
+    for k in (b.k1, b.k2, b.k3, b.k4, b.k5, b.k6, b.k7):
         assert np.isfinite(k.certified)
-    assert np.isinf(b.k4.certified) and np.isinf(b.k5.certified)
     # the bounds hold far out along the free coordinate
     rng = np.random.default_rng(3)
     Q = np.column_stack([rng.uniform(-np.pi, np.pi, 500), rng.uniform(-50.0, 50.0, 500)])
     d = np.abs(Q[:, 1])
+    assert_s_certified(polar_rp(), b, Q, d, rng)
     norm_M = np.linalg.norm(polar_rp().mass_matrix(Q), 2, axis=(1, 2))
     assert np.all(norm_M <= b.k1.estimate + b.k2.estimate * d + b.k3.estimate * d**2 + 1e-9)
     assert np.all(norm_M <= b.k1.certified + b.k2.certified * d + b.k3.certified * d**2)
@@ -395,6 +402,12 @@ def test_a_revolute_joint_between_prismatic_ones_makes_s_grow_quadratically():
     q = lambda d: np.array([0.0, d, np.pi / 2, d])
     gains = [analysis.coriolis_gain(robot, q(d)) for d in (100.0, 200.0)]
     assert 3.5 < gains[1] / gains[0] < 4.5
+    # the certified bound, quadratic in d too, holds far out
+    rng = np.random.default_rng(9)
+    Q = rng.uniform(-np.pi, np.pi, (400, 4))
+    Q[:, [1, 3]] = rng.uniform(-100.0, 100.0, (400, 2))
+    assert b.k5_quadratic_certified > 0.0 and "certified ||S||" in str(b)
+    assert_s_certified(robot, b, Q, np.linalg.norm(Q[:, [1, 3]], axis=1), rng)
 
 
 # ---- robodyn inspect ----
