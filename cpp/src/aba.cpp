@@ -94,15 +94,20 @@ const VectorXd& forward_dynamics(const Model& model, Data& data, const ConstVect
 namespace detail {
 
 void factor_tree(const Model& model, Data& data) {
-  MatrixXd& H = data.M_ldl;
-  H = data.M;
+  MatrixXd& U = data.M_ldl;  // the upper triangle: U(i, k) for i an ancestor of k
+  U = data.M;
+  const int c = chain_prefix(model);
   for (int k = model.nbodies() - 1; k >= 0; --k) {
-    if (!(H(k, k) > 0.0))
+    if (!(U(k, k) > 0.0))
       throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
     for (int i = model.parent[k]; i >= 0; i = model.parent[i]) {
-      const double a = H(k, i) / H(k, k);
-      for (int j = i; j >= 0; j = model.parent[j]) H(i, j) -= a * H(k, j);
-      H(k, i) = a;
+      // the ancestors j of i (and i itself) lose a times their entry in column k
+      const double a = U(i, k) / U(k, k);
+      if (i < c)
+        U.col(i).head(i + 1) -= a * U.col(k).head(i + 1);
+      else
+        for (int j = i; j >= 0; j = model.parent[j]) U(j, i) -= a * U(j, k);
+      U(i, k) = a;
     }
   }
 }

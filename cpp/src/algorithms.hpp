@@ -19,20 +19,41 @@ void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const 
 void nonlinear_effects_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd);
 
 /// M = L^T D L on a tree (model.is_tree()): L unit lower triangular with L_ki != 0 only where i
-/// is an ancestor of k, so no fill-in (RBDA §6.5, LTDL). data.M_ldl holds L below the diagonal
-/// and D on it. Throws std::domain_error unless M is positive definite.
+/// is an ancestor of k, so no fill-in (RBDA §6.5, LTDL). data.M_ldl holds L^T in its strict upper
+/// triangle (column k: L_ki for the ancestors i of k) and D on the diagonal. Throws
+/// std::domain_error unless M is positive definite.
 void factor_tree(const Model& model, Data& data);
+
+/// The number c of leading bodies 0..c-1 that form a serial chain from the base (parent[i] =
+/// i - 1): their ancestors are contiguous, so the factor's columns are dense there.
+inline int chain_prefix(const Model& model) {
+  int c = 0;
+  while (c < model.nbodies() && model.parent[c] == c - 1) ++c;
+  return c;
+}
 
 /// X <- M^-1 X for every column of X, by the factor of factor_tree.
 template <typename Matrix>
 void solve_tree(const Model& model, const Data& data, Matrix& X) {
-  const MatrixXd& L = data.M_ldl;
-  const int n = model.nbodies();
-  for (int k = n - 1; k >= 0; --k)  // L^T Y = X, from the leaves
-    for (int i = model.parent[k]; i >= 0; i = model.parent[i]) X.row(i) -= L(k, i) * X.row(k);
-  for (int k = 0; k < n; ++k) X.row(k) /= L(k, k);
-  for (int k = 0; k < n; ++k)  // L X = Y, from the base
-    for (int i = model.parent[k]; i >= 0; i = model.parent[i]) X.row(k) -= L(k, i) * X.row(i);
+  const MatrixXd& U = data.M_ldl;
+  const int n = model.nbodies(), c = chain_prefix(model);
+  // L^T Y = X, from the leaves: row i of X loses L_ki row k for the ancestors i of k
+  for (int k = n - 1; k >= 0; --k) {
+    if (k < c) {
+      X.topRows(k).noalias() -= U.col(k).head(k) * X.row(k);
+      continue;
+    }
+    for (int i = model.parent[k]; i >= 0; i = model.parent[i]) X.row(i) -= U(i, k) * X.row(k);
+  }
+  for (int k = 0; k < n; ++k) X.row(k) /= U(k, k);
+  // L X = Y, from the base
+  for (int k = 0; k < n; ++k) {
+    if (k < c) {
+      X.row(k).noalias() -= U.col(k).head(k).transpose() * X.topRows(k);
+      continue;
+    }
+    for (int i = model.parent[k]; i >= 0; i = model.parent[i]) X.row(k) -= U(i, k) * X.row(i);
+  }
 }
 
 }  // namespace robodyn::detail
