@@ -25,12 +25,10 @@ __all__ = ["Bound", "CouplingStructure", "Counterweight", "DynamicBounds", "Grav
            "certified_bounds", "coupling_structure", "counterweight", "dynamic_bounds", "gravity_structure",
            "parallelogram_decoupled"]
 
-#: Relative tolerance of the structure tests: round-off in M, Mdot and g is ~1e-15 of their
-#: scale and ~1e-12 in the central differences of g (step 1e-4; their truncation error is zero
-#: for an entry that does not depend on q_k); a dependence weaker than 1e-9 of the scale is
-#: treated as none, far above round-off and far below any physical coupling.
+#: Relative tolerance of the structure tests: round-off in M, Mdot, g and dg/dq is ~1e-15 of
+#: their scale; a dependence weaker than 1e-9 of the scale is treated as none, far above
+#: round-off and far below any physical coupling.
 RELATIVE_TOLERANCE = 1e-9
-_STEP = 1e-4
 
 
 def generic_configurations(robot: Robot, samples: int = 8, seed: int = 0) -> np.ndarray:
@@ -45,12 +43,6 @@ def generic_configurations(robot: Robot, samples: int = 8, seed: int = 0) -> np.
     return lower + (upper - lower) * rng.random((samples, robot.dof))
 
 
-def _coordinate_steps(Q: np.ndarray, h: float) -> np.ndarray:
-    """Q shifted by +h and -h along each coordinate: (2, N, T, N), [sign, k, t, :]."""
-    E = h * np.eye(Q.shape[1])
-    return np.stack([Q[None] + E[:, None], Q[None] - E[:, None]])
-
-
 def mass_matrix_partials(robot: Robot, Q: np.ndarray) -> np.ndarray:
     """dM/dq_k = Mdot(q, e_k) (robot.mass_matrix_derivative, analytic) at each configuration of
     Q (T, N): (T, N, N, N) indexed [t, k, i, j]."""
@@ -61,11 +53,8 @@ def mass_matrix_partials(robot: Robot, Q: np.ndarray) -> np.ndarray:
 
 
 def gravity_partials(robot: Robot, Q: np.ndarray) -> np.ndarray:
-    """dg/dq_k at each configuration of Q (T, N) by central differences: (T, N, N) indexed [t, k, i]."""
-    T, n = Q.shape
-    plus, minus = _coordinate_steps(Q, _STEP)
-    g = robot.gravity_torque(np.concatenate([plus, minus]).reshape(-1, n)).reshape(2, n, T, n)
-    return ((g[0] - g[1]) / (2.0 * _STEP)).transpose(1, 0, 2)
+    """dg/dq_k at each configuration of Q (T, N), exact (robot.gravity_jacobian): (T, N, N) indexed [t, k, i]."""
+    return robot.gravity_jacobian(Q).transpose(0, 2, 1)
 
 
 def _coordinate_list(ks) -> str:
@@ -166,11 +155,11 @@ def gravity_scale(robot: Robot, Q: np.ndarray) -> float:
 def gravity_structure(robot: Robot, samples: int = 8, seed: int = 0) -> GravityStructure:
     """The structure of g(q): the coordinates each g_i depends on, zero and constant entries.
 
-    As coupling_structure, from dg/dq_k at `samples` random configurations; the core has no
-    analytic dg/dq, so it is taken by central differences (step 1e-4: an entry independent of
-    q_k gives exactly its round-off, ~1e-12 of the scale). The tolerance is RELATIVE_TOLERANCE
-    times gravity_scale, a scale that does not shrink when gravity is balanced: a balanced robot
-    has g = 0 up to round-off and every g_i is reported zero.
+    As coupling_structure, from the exact dg/dq_k (robot.gravity_jacobian) at `samples` random
+    configurations: g is real-analytic in q, so an entry that depends on q_k has a non-zero
+    derivative almost everywhere. The tolerance is RELATIVE_TOLERANCE times gravity_scale, a
+    scale that does not shrink when gravity is balanced: a balanced robot has g = 0 up to
+    round-off and every g_i is reported zero.
     """
     Q = generic_configurations(robot, samples, seed)
     tol = RELATIVE_TOLERANCE * gravity_scale(robot, Q)
