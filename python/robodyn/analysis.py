@@ -569,10 +569,11 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
     - c0: the larger of lambda_min(B_m) (M + B_m >= B_m; 0 without motors) and, without free
       coordinates, a branch and bound over the box with the derivative bounds D_j (_certified_k0).
 
-    Returns k0..k7 and k5_quadratic. A coordinate map q_tree = T q + q0 (rotor bodies, couplings, the parallelogram): the
+    A coordinate map q_tree = T q + q0 (rotor bodies, couplings, the parallelogram): the
     per-joint terms above for the tree (tree_model) over the box of q_tree that the box of q
     spans, carried through M = T^T M_tree T + B_m and g = T^T g_tree (_mapped_terms); c4 and the
     branch and bound as above from its D_j. Free coordinates with a map: c1..c7 = inf.
+    Returns {k0, ..., k7, k5_quadratic}.
     """
     free = np.zeros(robot.dof, dtype=bool) if free is None else free
     lam_B = np.linalg.eigvalsh(robot.reflected_inertia)
@@ -581,13 +582,11 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
     if mapped and free.any():
         return c | {k: np.inf for k in ("k1", "k2", "k3", "k4", "k5", "k6", "k7", "k5_quadratic")}
     terms, D = _mapped_terms(robot, lo, hi) if mapped else _tree_terms(robot, lo, hi, free)
-    c |= terms
+    c |= terms | {"k1": terms["k1"] + float(lam_B[-1])}
     if free.any():
         D0, D1, D2 = _free_derivative_bounds(robot, lo, hi, free, terms)
-        c["k1"] += float(lam_B[-1])
         return c | {"k4": 1.5 * float(np.linalg.norm(D0)), "k5": 1.5 * float(np.linalg.norm(D1)),
                     "k5_quadratic": 1.5 * float(np.linalg.norm(D2))}
-    c["k1"] += float(lam_B[-1])
     c["k0"] = max(c["k0"], _certified_k0(robot, lo, hi, D))
     return c | {"k4": 1.5 * float(np.linalg.norm(D)), "k5": 0.0, "k5_quadratic": 0.0}
 
