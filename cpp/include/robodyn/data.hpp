@@ -53,7 +53,7 @@ struct Data {
   MatrixXd M_held;           // M with the stuck coordinates held (their rows and columns: identity)
   VectorXd tau_net, f_hold;  // tau - c - g - moving friction; the friction that holds the stuck
 
-  MatrixXd M_ldl;            // forward_dynamics on a tree: M = L^T D L, L below the diagonal, D on it
+  MatrixXd M_ldl;            // forward_dynamics on a tree: M = L^T D L, L^T above the diagonal, D on it
   Eigen::LLT<MatrixXd> llt;  // Cholesky factor of M in forward_dynamics otherwise
 
   // coriolis_matrix, mass_matrix_derivative, coriolis_matrix_times, regressor (coriolis.hpp, regressor.hpp)
