@@ -2,7 +2,8 @@
 plane, relative angles) and the terms its motors add when they sit on the joint axes, rotor 1 on
 the base and rotor 2 (mass m_r2, at joint 2) on link 1:
     T_rotors = 1/2 I_m1 (n1 w1)^2 + 1/2 m_r2 l1^2 qd1^2 + 1/2 I_m2 (qd1 + n2 w2)^2,
-with w = qd (rigid transmissions) or w = thetad (elastic joints, theta after the gears)."""
+with w = qd (rigid transmissions) or w = thetad (elastic joints, theta after the gears). Also the
+crank-rocker four-bar of the closed-chain and fuzzing tests."""
 
 import numpy as np
 
@@ -42,3 +43,24 @@ def rotor_terms_2r(q, I_m, n, m_r):
     S = np.array([[0.0, I_m[1] * n[1]], [0.0, 0.0]])
     g_r = np.array([g0 * m_r[1] * l1 * np.cos(q[0]), 0.0])
     return M_r, S, I_m * n**2, g_r
+
+
+def four_bar():
+    """A crank-rocker four-bar in the vertical plane: crank (0.2 m) at the origin, coupler (0.6 m) on its
+    tip, rocker (0.5 m) hanging from (0.6, 0); the coupler's tip meets the rocker's. Built in code."""
+    tree = rd.Robot(gravity=(0.0, -9.81, 0.0))
+
+    def at(x, y=0.0):
+        T = np.eye(4)
+        T[:2, 3] = (x, y)
+        return T
+
+    rod = lambda m, l: dict(mass=m, com=(l / 2, 0, 0), inertia=np.diag([0.0, m * l**2 / 12, m * l**2 / 12]))
+    tree.add_body("crank", joint_name="crank_joint", **rod(0.5, 0.2))
+    tree.add_body("coupler", parent="crank", origin=at(0.2), joint_name="coupler_joint", **rod(1.0, 0.6))
+    tree.add_body("rocker", origin=at(0.6), joint_name="rocker_joint", **rod(0.8, 0.5))
+    tree.add_frame("coupler_tip", "coupler", at(0.6))
+    tree.add_frame("rocker_tip", "rocker", at(0.5))
+    chain = rd.ClosedChainRobot(tree, loops=[("coupler_tip", "rocker_tip", "xy")], actuated=["crank_joint"],
+                                q_guess=[0.0, 1.5, 2.0])
+    return chain

@@ -9,6 +9,7 @@ import pytest
 
 import robodyn as rd
 from robodyn import analysis
+from hand_models import four_bar
 
 
 # ---- the parallelogram arm: the lecture's closed forms ----
@@ -361,27 +362,6 @@ def test_baumgarte_stabilisation_bounds_the_loop_closure_error():
         errors[alpha] = stabilised.loop_error(res.x).max()
     assert errors[10.0] <= 1e-7
     assert errors[0.0] > 30 * errors[10.0]
-
-
-def four_bar():
-    """A crank-rocker four-bar in the vertical plane: crank (0.2 m) at the origin, coupler (0.6 m) on its
-    tip, rocker (0.5 m) hanging from (0.6, 0); the coupler's tip meets the rocker's. Built in code."""
-    tree = rd.Robot(gravity=(0.0, -9.81, 0.0))
-
-    def at(x, y=0.0):
-        T = np.eye(4)
-        T[:2, 3] = (x, y)
-        return T
-
-    rod = lambda m, l: dict(mass=m, com=(l / 2, 0, 0), inertia=np.diag([0.0, m * l**2 / 12, m * l**2 / 12]))
-    tree.add_body("crank", joint_name="crank_joint", **rod(0.5, 0.2))
-    tree.add_body("coupler", parent="crank", origin=at(0.2), joint_name="coupler_joint", **rod(1.0, 0.6))
-    tree.add_body("rocker", origin=at(0.6), joint_name="rocker_joint", **rod(0.8, 0.5))
-    tree.add_frame("coupler_tip", "coupler", at(0.6))
-    tree.add_frame("rocker_tip", "rocker", at(0.5))
-    chain = rd.ClosedChainRobot(tree, loops=[("coupler_tip", "rocker_tip", "xy")], actuated=["crank_joint"],
-                                q_guess=[0.0, 1.5, 2.0])
-    return chain
 
 
 def test_four_bar_simulation_agrees_with_the_independent_coordinate_ode():

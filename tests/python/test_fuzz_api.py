@@ -27,6 +27,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import robodyn as rd
+from hand_models import four_bar
 
 CORPUS = Path(__file__).resolve().parents[1] / "data" / "fuzz" / "api_cases.json"
 CAMPAIGN = int(os.environ.get("ROBODYN_FUZZ_EXAMPLES", "0"))
@@ -56,20 +57,6 @@ def fuzz_robot() -> rd.Robot:
     robot.set_friction(viscous=0.1, coulomb=[0.2, 0.3, 0.1], breakaway=[0.3, 0.4, 0.15],
                        stribeck_velocity=0.01, model=["static", "lugre", "static"], sigma0=1e3, sigma1=10.0)
     return robot
-
-
-def four_bar() -> rd.ClosedChainRobot:
-    """A crank-rocker four-bar in the vertical plane, the crank actuated (n_a = 1, N = 3)."""
-    tree = rd.Robot(gravity=(0.0, -9.81, 0.0))
-    at = lambda x: np.array([[1.0, 0, 0, x], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
-    rod = lambda m, l: dict(mass=m, com=(l / 2, 0, 0), inertia=np.diag([0.0, m * l**2 / 12, m * l**2 / 12]))
-    tree.add_body("crank", joint_name="crank_joint", **rod(0.5, 0.2))
-    tree.add_body("coupler", parent="crank", origin=at(0.2), joint_name="coupler_joint", **rod(1.0, 0.6))
-    tree.add_body("rocker", origin=at(0.6), joint_name="rocker_joint", **rod(0.8, 0.5))
-    tree.add_frame("coupler_tip", "coupler", at(0.6))
-    tree.add_frame("rocker_tip", "rocker", at(0.5))
-    return rd.ClosedChainRobot(tree, loops=[("coupler_tip", "rocker_tip", "xy")], actuated=["crank_joint"],
-                               q_guess=[0.0, 1.5, 2.0])
 
 
 ROBOT = fuzz_robot()
