@@ -81,6 +81,24 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_options(robodyn PRIVATE -Wl,--no-undefined)
 endif()
 
+# The recursive algorithms work on 3- and 6-vectors, where Eigen's two-wide packets split a
+# vector differently for stores and loads and store-to-load forwarding fails: compiled
+# scalar, RNEA runs ~18 % faster (docs/architecture.md, "Scalar Eigen"). These files keep the
+# alignment that Eigen picks for everything else, so the layout of every type is unchanged.
+set(CMAKE_TRY_COMPILE_CONFIGURATION ${CMAKE_BUILD_TYPE})
+try_run(ROBODYN_ALIGN_RUN ROBODYN_ALIGN_COMPILE "${CMAKE_CURRENT_BINARY_DIR}/eigen_alignment"
+  "${CMAKE_CURRENT_SOURCE_DIR}/cmake/eigen_alignment.cpp"
+  LINK_LIBRARIES Eigen3::Eigen RUN_OUTPUT_VARIABLE ROBODYN_EIGEN_ALIGNMENT)
+if(ROBODYN_ALIGN_COMPILE AND ROBODYN_ALIGN_RUN EQUAL 0)
+  list(GET ROBODYN_EIGEN_ALIGNMENT 0 ROBODYN_STATIC_ALIGN)
+  list(GET ROBODYN_EIGEN_ALIGNMENT 1 ROBODYN_HEAP_ALIGN)
+  set_source_files_properties(cpp/src/rnea.cpp cpp/src/crba.cpp cpp/src/energy.cpp
+    PROPERTIES COMPILE_DEFINITIONS
+    "EIGEN_DONT_VECTORIZE;EIGEN_MAX_STATIC_ALIGN_BYTES=${ROBODYN_STATIC_ALIGN};EIGEN_MAX_ALIGN_BYTES=${ROBODYN_HEAP_ALIGN}")
+else()
+  message(STATUS "robodyn: Eigen's alignment unknown (cross-compiling?): every file vectorized")
+endif()
+
 # installed files find urdfdom (cmeel wheel) relative to themselves
 if(ROBODYN_BUILD_PYTHON)
   set_target_properties(robodyn PROPERTIES INSTALL_RPATH "$ORIGIN;$ORIGIN/../../cmeel.prefix/lib")
