@@ -7,7 +7,7 @@ fastest of 5 runs.
 Accuracy is the largest error of x(t_final) against a reference solution of the same model
 (rd.simulate rk45 at rtol 1e-12; solve_ivp DOP853 at rtol 1e-13 with pinocchio); solve_ivp
 (RK45) runs at the loosest rtol in 1e-6 .. 1e-12 that is as accurate as robodyn's RK4 at
-dt = 1 ms, or at 1e-12.
+dt = 1 ms, or at 1e-12; then at rtol 1e-6, against RK4 at the largest step that is as accurate.
 
     python bench/simulation.py [--t-final 2]
 """
@@ -68,8 +68,8 @@ def rk4_error_at(simulate, h, t_final, reference):
 def side_by_side(title, simulate, f, x0, t_final, dt):
     """rd.simulate (`simulate(method, **options)`) against solve_ivp RK45 on f (numpy in, numpy
     out) for the same accuracy, twice: (1) RK4 at dt, solve_ivp at the loosest rtol that is as
-    accurate, rk45 at that rtol; (2) solve_ivp at rtol 1e-6, RK4 at the largest step (dt times
-    2^k) that is as accurate, rk45 at rtol 1e-6."""
+    accurate, rk45 at that rtol; (2) solve_ivp at rtol 1e-6, RK4 at the largest step that is as
+    accurate (dt doubled while it is, then six bisections between h and 2 h), rk45 at rtol 1e-6."""
     reference = simulate("rk45", rtol=1e-12, atol=1e-12, t_eval=[t_final]).x[-1]
     # pinocchio's model may differ slightly (URDF joint friction): its own reference solution
     scipy_reference = solve_ivp(f, (0.0, t_final), x0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
@@ -96,6 +96,13 @@ def side_by_side(title, simulate, f, x0, t_final, dt):
     h = dt
     while rk4_error_at(simulate, 2 * h, t_final, reference) <= scipy_error:
         h *= 2
+    longer = 2 * h
+    for _ in range(6):
+        middle = 0.5 * (h + longer)
+        if rk4_error_at(simulate, middle, t_final, reference) <= scipy_error:
+            h = middle
+        else:
+            longer = middle
     rk4, rk4_seconds = timed(lambda: simulate("rk4", dt=h, t_eval=[t_final]))
     report(rk4, rk4_seconds, h, sol, scipy_seconds, scipy_error, 1e-6)
 
