@@ -48,6 +48,7 @@ endif()
 
 # ---- the C++ library ----
 add_library(robodyn SHARED
+  cpp/src/spatial.cpp
   cpp/src/model.cpp
   cpp/src/data.cpp
   cpp/src/kinematics.cpp
@@ -92,7 +93,7 @@ try_run(ROBODYN_ALIGN_RUN ROBODYN_ALIGN_COMPILE "${CMAKE_CURRENT_BINARY_DIR}/eig
 if(ROBODYN_ALIGN_COMPILE AND ROBODYN_ALIGN_RUN EQUAL 0)
   list(GET ROBODYN_EIGEN_ALIGNMENT 0 ROBODYN_STATIC_ALIGN)
   list(GET ROBODYN_EIGEN_ALIGNMENT 1 ROBODYN_HEAP_ALIGN)
-  set_source_files_properties(cpp/src/rnea.cpp cpp/src/crba.cpp cpp/src/energy.cpp
+  set_source_files_properties(cpp/src/spatial.cpp cpp/src/rnea.cpp cpp/src/crba.cpp cpp/src/energy.cpp
     PROPERTIES COMPILE_DEFINITIONS
     "EIGEN_DONT_VECTORIZE;EIGEN_MAX_STATIC_ALIGN_BYTES=${ROBODYN_STATIC_ALIGN};EIGEN_MAX_ALIGN_BYTES=${ROBODYN_HEAP_ALIGN}")
 else()

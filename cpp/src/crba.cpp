@@ -5,6 +5,15 @@
 namespace robodyn {
 namespace {
 
+// S_p^T X^T F, the component of the force F carried to the parent's axes that joint p
+// carries (k = 2: revolute, k = 5: prismatic), without the rest of X^T F
+double transposed_component(const Transform& X, const Vector6d& F, int k) {
+  const Matrix3d& E = X.E;
+  const Vector3d f = F.tail<3>();
+  if (k == 5) return E.col(2).dot(f);
+  return E.col(2).dot(F.head<3>()) + X.r.x() * E.col(1).dot(f) - X.r.y() * E.col(0).dot(f);
+}
+
 // the tree's joint-space inertia matrix into M (tree_dof x tree_dof), RBDA Table 6.2
 void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M) {
   const int n = model.nbodies();
@@ -16,15 +25,22 @@ void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M) {
   for (int i = n - 1; i >= 0; --i) {
     // composite inertia of the subtree rooted at i, handed to the parent
     const int p = model.parent[i];
-    if (p >= 0) data.Ic[p] += data.Ic[i].transformed_by_transpose(data.X_up[i]);
-    // F = Ic_i S_i, carried down the path to the base: M_ij = S_j^T F
+    if (p >= 0) data.Ic[p].add_transformed(data.Ic[i], data.X_up[i]);
+    // F = Ic_i S_i, carried down the path to the base: M_ij = S_j^T F; the last step, into a
+    // root body j, computes S_j^T X^T F alone
     const int k = detail::axis_index(model.joint_type[i]);
     Vector6d F = data.Ic[i].column(k);
     M(i, i) = F[k];
     for (int j = i; model.parent[j] >= 0;) {
+      const int pj = model.parent[j];
+      const int kp = detail::axis_index(model.joint_type[pj]);
+      if (model.parent[pj] < 0) {
+        M(i, pj) = M(pj, i) = transposed_component(data.X_up[j], F, kp);
+        break;
+      }
       F = data.X_up[j].apply_transpose(F);
-      j = model.parent[j];
-      M(i, j) = M(j, i) = F[detail::axis_index(model.joint_type[j])];
+      M(i, pj) = M(pj, i) = F[kp];
+      j = pj;
     }
   }
 }

@@ -117,13 +117,14 @@ struct Inertia {
 
   /// X^T I X with X = ^B X_A: this inertia (in B) expressed in A (RBDA eq. 2.66).
   Inertia transformed_by_transpose(const Transform& X) const {
-    const Vector3d Eh = X.E.transpose() * h;
-    const Vector3d h_a = Eh + m * X.r;
-    // -skew(Eh) skew(r) - skew(r) skew(h_a), by skew(a) skew(b) = b a^T - (a . b) 1
-    Matrix3d I_a = X.E.transpose() * I * X.E - X.r * Eh.transpose() - h_a * X.r.transpose();
-    I_a.diagonal().array() += X.r.dot(Eh + h_a);
-    return Inertia{m, h_a, I_a};
+    Inertia out;
+    out.add_transformed(*this, X);
+    return out;
   }
+
+  /// *this += X^T Y X: the inertia Y (in B) expressed in A and added, as a composite inertia
+  /// collects its subtree. Out of line (spatial.cpp): every algorithm runs the same code.
+  Inertia& add_transformed(const Inertia& Y, const Transform& X);
 
   /// The 6x6 matrix [I hx; -hx m 1].
   Matrix6d matrix() const {
