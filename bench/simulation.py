@@ -2,7 +2,7 @@
 scipy's solve_ivp driving pinocchio.aba from Python, on Panda (fingers locked) rigid under PD +
 gravity compensation and with elastic joints under elastic-joint PD, for the same accuracy; and
 rd.simulate's RK4 steps per second on the elastic PUMA 560. Times are the
-fastest of 5 runs.
+fastest of 7 runs, the three contenders of a row called in turns.
 
 Accuracy is the largest error of x(t_final) against a reference solution of the same model
 (rd.simulate rk45 at rtol 1e-12; solve_ivp DOP853 at rtol 1e-13 with pinocchio); solve_ivp
@@ -37,12 +37,20 @@ def panda_urdf():
 
 def timed(f, repeat=5):
     """(f(), the fastest of `repeat` wall times): the least disturbed run on a shared machine."""
-    seconds = []
+    (value, seconds), = timed_in_turns([f], repeat)
+    return value, seconds
+
+
+def timed_in_turns(fs, repeat=7):
+    """[(f(), the fastest of `repeat` wall times)] for each f, the fs called in turns, so that
+    every one of them meets the same phases of a shared machine."""
+    values, seconds = [None] * len(fs), [[] for _ in fs]
     for _ in range(repeat):
-        start = time.perf_counter()
-        value = f()
-        seconds.append(time.perf_counter() - start)
-    return value, min(seconds)
+        for k, f in enumerate(fs):
+            start = time.perf_counter()
+            values[k] = f()
+            seconds[k].append(time.perf_counter() - start)
+    return [(value, min(s)) for value, s in zip(values, seconds)]
 
 
 def pinocchio_panda(urdf):
@@ -51,10 +59,8 @@ def pinocchio_panda(urdf):
     return model, model.createData()
 
 
-def scipy_run(f, x0, t_final, rtol, reference):
-    sol, seconds = timed(lambda: solve_ivp(f, (0.0, t_final), x0, method="RK45", rtol=rtol, atol=rtol * 1e-2,
-                                           t_eval=[t_final]))
-    return sol, seconds, np.abs(sol.y[:, -1] - reference).max()
+def scipy_solver(f, x0, t_final, rtol):
+    return lambda: solve_ivp(f, (0.0, t_final), x0, method="RK45", rtol=rtol, atol=rtol * 1e-2, t_eval=[t_final])
 
 
 def rk4_error_at(simulate, h, t_final, reference):
@@ -75,36 +81,37 @@ def side_by_side(title, simulate, f, x0, t_final, dt):
     scipy_reference = solve_ivp(f, (0.0, t_final), x0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
     print(title)
 
-    def report(rk4, rk4_seconds, h, sol, scipy_seconds, scipy_error, rtol):
-        rk4_error = np.abs(rk4.x[-1] - reference).max()
-        adaptive, rk45_seconds = timed(lambda: simulate("rk45", rtol=rtol, atol=rtol * 1e-2, t_eval=[t_final]))
+    def report(h, rtol):
+        """solve_ivp at rtol, RK4 at h and rk45 at rtol, timed in turns."""
+        runs = timed_in_turns([scipy_solver(f, x0, t_final, rtol),
+                               lambda: simulate("rk4", dt=h, t_eval=[t_final]),
+                               lambda: simulate("rk45", rtol=rtol, atol=rtol * 1e-2, t_eval=[t_final])])
+        (sol, scipy_seconds), (rk4, rk4_seconds), (adaptive, rk45_seconds) = runs
         print(f"  solve_ivp RK45 + pinocchio.aba, rtol {rtol:.0e}: {scipy_seconds * 1e3:8.1f} ms, {sol.nfev:6d} "
-              f"evaluations, error {scipy_error:.1e}")
+              f"evaluations, error {np.abs(sol.y[:, -1] - scipy_reference).max():.1e}")
         print(f"  rd.simulate rk4, dt {h * 1e3:5g} ms:       {rk4_seconds * 1e3:8.1f} ms, {rk4.stats.steps:6d} steps, "
-              f"error {rk4_error:.1e}: {scipy_seconds / rk4_seconds:5.1f}x faster")
+              f"error {np.abs(rk4.x[-1] - reference).max():.1e}: {scipy_seconds / rk4_seconds:5.1f}x faster")
         print(f"  rd.simulate rk45, rtol {rtol:.0e}:         {rk45_seconds * 1e3:8.1f} ms, {adaptive.stats.steps:6d} steps, "
               f"error {np.abs(adaptive.x[-1] - reference).max():.1e}: {scipy_seconds / rk45_seconds:5.1f}x faster")
 
-    rk4, rk4_seconds = timed(lambda: simulate("rk4", dt=dt, t_eval=[t_final]))
-    rk4_error = np.abs(rk4.x[-1] - reference).max()
-    for rtol in 10.0 ** -np.arange(6, 13):
-        sol, scipy_seconds, scipy_error = scipy_run(f, x0, t_final, rtol, scipy_reference)
-        if scipy_error <= rk4_error:
-            break
-    report(rk4, rk4_seconds, dt, sol, scipy_seconds, scipy_error, rtol)
-    sol, scipy_seconds, scipy_error = scipy_run(f, x0, t_final, 1e-6, scipy_reference)
+    def scipy_error(rtol):
+        return np.abs(scipy_solver(f, x0, t_final, rtol)().y[:, -1] - scipy_reference).max()
+
+    rk4_error = rk4_error_at(simulate, dt, t_final, reference)
+    rtol = next((r for r in 10.0 ** -np.arange(6, 12) if scipy_error(r) <= rk4_error), 1e-12)
+    report(dt, rtol)
+    loose_error = scipy_error(1e-6)
     h = dt
-    while rk4_error_at(simulate, 2 * h, t_final, reference) <= scipy_error:
+    while rk4_error_at(simulate, 2 * h, t_final, reference) <= loose_error:
         h *= 2
     longer = 2 * h
     for _ in range(6):
         middle = 0.5 * (h + longer)
-        if rk4_error_at(simulate, middle, t_final, reference) <= scipy_error:
+        if rk4_error_at(simulate, middle, t_final, reference) <= loose_error:
             h = middle
         else:
             longer = middle
-    rk4, rk4_seconds = timed(lambda: simulate("rk4", dt=h, t_eval=[t_final]))
-    report(rk4, rk4_seconds, h, sol, scipy_seconds, scipy_error, 1e-6)
+    report(h, 1e-6)
 
 
 def panda(t_final):
