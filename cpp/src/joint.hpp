@@ -45,11 +45,10 @@ inline Transform joint_transform(const Model& model, int i, double qi) {
   return X;
 }
 
-/// Places body i at joint position qi (its parent placed before it): X_up[i] and the body's
-/// axes oR[i] and origin op[i] in base coordinates.
-inline void place_body(const Model& model, Data& data, int i, double qi) {
+/// Body i's axes oR[i] and origin op[i] in base coordinates from X = ^i X_parent(i), its
+/// parent placed before it.
+inline void place_in_base(const Model& model, Data& data, int i, const Transform& X) {
   const int p = model.parent[i];
-  const Transform& X = data.X_up[i] = joint_transform(model, i, qi);
   if (p < 0) {
     data.oR[i] = X.E.transpose();
     data.op[i] = X.r;
@@ -57,6 +56,12 @@ inline void place_body(const Model& model, Data& data, int i, double qi) {
     data.oR[i].noalias() = data.oR[p] * X.E.transpose();
     data.op[i].noalias() = data.op[p] + data.oR[p] * X.r;
   }
+}
+
+/// Places body i at joint position qi (its parent placed before it): X_up[i] and the body's
+/// axes oR[i] and origin op[i] in base coordinates.
+inline void place_body(const Model& model, Data& data, int i, double qi) {
+  place_in_base(model, data, i, data.X_up[i] = joint_transform(model, i, qi));
 }
 
 /// Joint i's motion subspace S_i in base coordinates (body i placed): [z; op x z] for a
