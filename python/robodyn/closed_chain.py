@@ -186,10 +186,7 @@ class ClosedChainRobot:
         (None: the default of robodyn.parallel)."""
         if np.ndim(x) != 2:
             return single(self._chain, self._data, x, *args)
-        if threads is None:
-            return batch(self._chain, x, *args)
-        with _parallel.threads(threads):
-            return batch(self._chain, x, *args)
+        return _parallel.run_batch(batch, threads, self._chain, x, *args)
 
     def _rest(self, q_act: Any) -> np.ndarray:
         """Zero velocities (n_a,) or (T, n_a) for q_act: of the right size, so that errors name q_act."""

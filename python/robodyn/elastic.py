@@ -181,10 +181,7 @@ class ElasticJointRobot:
         `threads` threads (None: the default of robodyn.parallel)."""
         if np.ndim(x) != 2:
             return single(self._core_model, self._workspace(), self._elastic, x, *args)
-        if threads is None:
-            return batch(self._core_model, self._elastic, x, *args)
-        with _parallel.threads(threads):
-            return batch(self._core_model, self._elastic, x, *args)
+        return _parallel.run_batch(batch, threads, self._core_model, self._elastic, x, *args)
 
     def dynamics(self, x: Any, tau: Any, threads: Optional[int] = None) -> np.ndarray:
         """xdot = [qd, thetad, qdd, thetadd] at x = [q, theta, qd, thetad] under motor torques tau:

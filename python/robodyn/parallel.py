@@ -17,7 +17,7 @@ and call (some tens of microseconds), so threads pay off from a few hundred samp
 from __future__ import annotations
 
 from contextlib import contextmanager
-from typing import Iterator, Optional
+from typing import Any, Callable, Iterator, Optional
 
 from . import _core
 
@@ -46,3 +46,12 @@ def threads(n: Optional[int]) -> Iterator[None]:
         yield
     finally:
         _core.set_batch_threads(previous)
+
+
+def run_batch(batch: Callable[..., Any], n: Optional[int], *args: Any) -> Any:
+    """batch(*args) in n threads (None: the setting above), skipping the context manager for
+    None (its entry and exit cost about a microsecond)."""
+    if n is None:
+        return batch(*args)
+    with threads(n):
+        return batch(*args)

@@ -578,10 +578,7 @@ class Robot:
 
     def _batch(self, batch: Callable, threads: Optional[int], *inputs: Any) -> Any:
         """batch(model, *inputs) in `threads` threads (None: the default of robodyn.parallel)."""
-        if threads is None:
-            return batch(self._model, *inputs)
-        with _parallel.threads(threads):
-            return batch(self._model, *inputs)
+        return _parallel.run_batch(batch, threads, self._model, *inputs)
 
     def _frame_id(self, frame: Optional[str]) -> int:
         return self._model.end_effector if frame is None else self._model.frame_id(frame)
