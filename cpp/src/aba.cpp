@@ -75,7 +75,7 @@ const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, con
 const VectorXd& forward_dynamics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                                  const ConstVectorRef& tau) {
   detail::check_size(model, tau, "tau");
-  crba(model, data, q);
+  detail::crba_placed(model, data, q);
   detail::nonlinear_effects_placed(model, data, q, qd);
   data.qdd = tau - data.nle;
   if (model.has_friction()) data.qdd -= friction_torque(model, data, qd);

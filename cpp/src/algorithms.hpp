@@ -14,8 +14,11 @@ namespace robodyn::detail {
 void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                  const ConstVectorRef& tau, int nbodies);
 
+/// crba into data.M, placing the joints in data.X_up as well (for nonlinear_effects_placed).
+void crba_placed(const Model& model, Data& data, const ConstVectorRef& q);
+
 /// nonlinear_effects into data.nle with the joint transforms data.X_up of the same q already in
-/// place (crba just ran): the joints are not placed again.
+/// place (crba_placed just ran): the joints are not placed again.
 void nonlinear_effects_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd);
 
 /// M = L^T D L on a tree (model.is_tree()): L unit lower triangular with L_ki != 0 only where i

@@ -12,6 +12,8 @@ Data::Data(const Model& model) {
   a.assign(n, Vector6d::Zero());
   f.assign(n, Vector6d::Zero());
   Ic.resize(n);
+  X_crba.resize(n);
+  crba_turn.assign(n, Eigen::Vector2d(1.0, 0.0));
   IA.assign(n, Matrix6d::Zero());
   pA.assign(n, Vector6d::Zero());
   U.assign(n, Vector6d::Zero());

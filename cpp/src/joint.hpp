@@ -27,22 +27,29 @@ inline Vector6d cross_joint(const Vector6d& v, int k, double qd) {
   return out;
 }
 
+/// The tree placement T followed by a joint turn (c, s) = (cos q, sin q) about the local z axis.
+inline Transform turned_about_z(const Transform& T, double c, double s) {
+  Transform X;
+  X.E.row(0) = c * T.E.row(0) + s * T.E.row(1);
+  X.E.row(1) = c * T.E.row(1) - s * T.E.row(0);
+  X.E.row(2) = T.E.row(2);
+  X.r = T.r;
+  return X;
+}
+
+/// The tree placement T followed by a joint slide q along the local z axis.
+inline Transform slid_along_z(const Transform& T, double q) {
+  Transform X;
+  X.E = T.E;
+  X.r = T.r + q * T.E.row(2).transpose();
+  return X;
+}
+
 /// ^i X_parent(i) at joint position qi: the tree placement followed by the joint motion
 /// about (or along) the local z axis.
 inline Transform joint_transform(const Model& model, int i, double qi) {
-  const Transform& T = model.X_tree[i];
-  Transform X;
-  if (model.joint_type[i] == JointType::Revolute) {
-    const double s = std::sin(qi), c = std::cos(qi);
-    X.E.row(0) = c * T.E.row(0) + s * T.E.row(1);
-    X.E.row(1) = c * T.E.row(1) - s * T.E.row(0);
-    X.E.row(2) = T.E.row(2);
-    X.r = T.r;
-  } else {
-    X.E = T.E;
-    X.r = T.r + qi * T.E.row(2).transpose();
-  }
-  return X;
+  if (model.joint_type[i] == JointType::Revolute) return turned_about_z(model.X_tree[i], std::cos(qi), std::sin(qi));
+  return slid_along_z(model.X_tree[i], qi);
 }
 
 /// Body i's axes oR[i] and origin op[i] in base coordinates from X = ^i X_parent(i), its

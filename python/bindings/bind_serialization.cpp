@@ -190,6 +190,7 @@ void read_tree(const py::dict& s, Model& model) {
     model.user_frame.push_back(Placement{matrix_at(R, i), vector_at(p, i)});
     model.joint_axis.push_back(vector_at(axis, i));
   }
+  model.update_crba_bodies();
 }
 
 // The frames: frames[0] the base, each on a body of the tree
