@@ -49,6 +49,7 @@ endif()
 # ---- the C++ library ----
 add_library(robodyn SHARED
   cpp/src/spatial.cpp
+  cpp/src/trig.cpp
   cpp/src/model.cpp
   cpp/src/data.cpp
   cpp/src/kinematics.cpp
@@ -98,6 +99,20 @@ if(ROBODYN_ALIGN_COMPILE AND ROBODYN_ALIGN_RUN EQUAL 0)
     "EIGEN_DONT_VECTORIZE;EIGEN_MAX_STATIC_ALIGN_BYTES=${ROBODYN_STATIC_ALIGN};EIGEN_MAX_ALIGN_BYTES=${ROBODYN_HEAP_ALIGN}")
 else()
   message(STATUS "robodyn: Eigen's alignment unknown (cross-compiling?): every file vectorized")
+endif()
+
+# sin and cos of all joint angles in one loop that GCC evaluates with glibc's libmvec, two angles
+# per call (docs/architecture.md, "CRBA"); the loop holds no other arithmetic
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_FLAGS "-O3 -ffast-math")
+check_cxx_source_compiles("
+  #include <cmath>
+  double x[8], s[8], c[8];
+  int main() { for (int i = 0; i < 8; ++i) { s[i] = std::sin(x[i]); c[i] = std::cos(x[i]); } return s[3] > c[5]; }"
+  ROBODYN_FAST_MATH_LINKS)
+unset(CMAKE_REQUIRED_FLAGS)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND ROBODYN_FAST_MATH_LINKS)
+  set_source_files_properties(cpp/src/trig.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 endif()
 
 # installed files find urdfdom (cmeel wheel) relative to themselves

@@ -2,6 +2,10 @@
 
 #include "algorithms.hpp"
 #include "joint.hpp"
+#include "trig.hpp"
+
+#include <tuple>
+#include <utility>
 
 namespace robodyn {
 namespace {
@@ -88,23 +92,24 @@ double split_transposed_component(const CrbaBody& b, const Eigen::Vector2d& t, c
 // S_k^T F for a joint of axis index k
 double component(const Vector6d& F, int k) { return k == 2 ? F[2] : F[5]; }
 
+// the turn (cos, sin) of split joint i: q_i + theta_i
+Eigen::Vector2d turn(const Data& data, int i) { return {data.crba_cos[i], data.crba_sin[i]}; }
+
 // the joints at q in the frames of Model::crba_body; with `place`, data.X_up as well
 void place_joints(const Model& model, Data& data, const double* q, bool place) {
-  for (int i = 0; i < model.nbodies(); ++i) {
+  const int n = model.nbodies();
+  detail::sin_cos(q, data.crba_sin.data(), data.crba_cos.data(), n);
+  for (int i = 0; i < n; ++i) {
     const CrbaBody& b = model.crba_body[i];
+    double& c = data.crba_cos[i];
+    double& s = data.crba_sin[i];
     if (model.joint_type[i] == JointType::Prismatic) {
       data.X_crba[i] = detail::slid_along_z(b.X_tree, q[i]);
       if (place) data.X_up[i] = detail::slid_along_z(model.X_tree[i], q[i]);
-    } else if (!place) {
-      if (b.split)
-        data.crba_turn[i] = Eigen::Vector2d(std::cos(q[i] + b.theta), std::sin(q[i] + b.theta));
-      else
-        data.X_crba[i] = detail::turned_about_z(b.X_tree, std::cos(q[i]), std::sin(q[i]));
     } else {
-      const double c = std::cos(q[i]), s = std::sin(q[i]);
-      data.X_up[i] = detail::turned_about_z(model.X_tree[i], c, s);
-      if (b.split)  // q_i + theta_i by the angle sum
-        data.crba_turn[i] = Eigen::Vector2d(c * b.c_theta - s * b.s_theta, s * b.c_theta + c * b.s_theta);
+      if (place) data.X_up[i] = detail::turned_about_z(model.X_tree[i], c, s);
+      if (b.split)  // the turn by q_i + theta_i, by the angle sum
+        std::tie(c, s) = std::pair(c * b.c_theta - s * b.s_theta, s * b.c_theta + c * b.s_theta);
       else
         data.X_crba[i] = detail::turned_about_z(b.X_tree, c, s);
     }
@@ -123,7 +128,7 @@ void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M, boo
     const CrbaBody& b = model.crba_body[i];
     if (p >= 0) {
       if (b.split)
-        split_add_transformed(data.Ic[p], data.Ic[i], b, data.crba_turn[i]);
+        split_add_transformed(data.Ic[p], data.Ic[i], b, turn(data, i));
       else
         data.Ic[p].add_transformed(data.Ic[i], data.X_crba[i]);
     }
@@ -137,11 +142,11 @@ void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M, boo
       const int kp = detail::axis_index(model.joint_type[pj]);
       const CrbaBody& bj = model.crba_body[j];
       if (model.parent[pj] < 0) {
-        M(i, pj) = M(pj, i) = bj.split ? split_transposed_component(bj, data.crba_turn[j], F, kp)
+        M(i, pj) = M(pj, i) = bj.split ? split_transposed_component(bj, turn(data, j), F, kp)
                                        : transposed_component(data.X_crba[j], F, kp);
         break;
       }
-      F = bj.split ? split_apply_transpose(bj, data.crba_turn[j], F) : data.X_crba[j].apply_transpose(F);
+      F = bj.split ? split_apply_transpose(bj, turn(data, j), F) : data.X_crba[j].apply_transpose(F);
       M(i, pj) = M(pj, i) = component(F, kp);
       j = pj;
     }

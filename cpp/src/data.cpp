@@ -13,7 +13,8 @@ Data::Data(const Model& model) {
   f.assign(n, Vector6d::Zero());
   Ic.resize(n);
   X_crba.resize(n);
-  crba_turn.assign(n, Eigen::Vector2d(1.0, 0.0));
+  crba_cos = VectorXd::Ones(n);
+  crba_sin = VectorXd::Zero(n);
   IA.assign(n, Matrix6d::Zero());
   pA.assign(n, Vector6d::Zero());
   U.assign(n, Vector6d::Zero());

@@ -187,9 +187,9 @@ void Model::update_crba_bodies() {
     b.split = joint_type[c] == JointType::Revolute && (p < 0 ? E0(2, 0) == 0.0 : first_child[p] == c);
     if (!b.split) continue;
     const double a = std::atan2(E0(1, 0), E0(0, 0)), alpha = std::atan2(E0(2, 1), E0(2, 2));
-    b.theta = std::atan2(turn[c].y(), turn[c].x()) - a;
-    b.c_theta = std::cos(b.theta);
-    b.s_theta = std::sin(b.theta);
+    const double theta = std::atan2(turn[c].y(), turn[c].x()) - a;
+    b.c_theta = std::cos(theta);
+    b.s_theta = std::sin(theta);
     b.c_alpha = std::cos(alpha);
     b.s_alpha = std::sin(alpha);
     b.c_2alpha = std::cos(2.0 * alpha);

@@ -14,7 +14,8 @@ constexpr int format_version = 1;  // of the Model state; raise it when the fiel
 
 // The state lists the fields one by one: these fail when a struct gains or loses one (x86-64, libstdc++).
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(Model) == 480, "robodyn::Model changed: update model_state and model_from_state");
+// (crba_body is derived, not in the state: model_from_state rebuilds it)
+static_assert(sizeof(Model) == 504, "robodyn::Model changed: update model_state and model_from_state");
 static_assert(sizeof(Frame) == 136 && sizeof(JointFriction) == 80 && sizeof(JointLimits) == 32,
               "robodyn::Frame, JointFriction or JointLimits changed: update model_state and model_from_state");
 static_assert(sizeof(Transform) == 96 && sizeof(Inertia) == 104 && sizeof(Placement) == 96,

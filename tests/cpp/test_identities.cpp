@@ -139,6 +139,24 @@ void check_mapped(int N_tree) {
   check_momentum_form(model, data, q, qd, tau);
 }
 
+// CRBA's turned frames (Model::crba_body): the split placements give the M of the general ones,
+// at q and at large angles; forward_dynamics' CRBA (joints placed by the angle sum) agrees
+int split_bodies = 0, general_bodies = 0;
+
+void check_crba_frames(const Model& model, Data& data, const VectorXd& q, const VectorXd& qd, const VectorXd& tau) {
+  Model general = model;
+  for (CrbaBody& b : general.crba_body) {
+    (b.split ? split_bodies : general_bodies) += 1;
+    b.split = false;
+  }
+  Data general_data(general);
+  for (const VectorXd& x : {q, VectorXd(q + VectorXd::Constant(q.size(), 1e4))})
+    CHECK_NEAR(crba(model, data, x), crba(general, general_data, x), 1e-12);
+  const MatrixXd M = crba(model, data, q);
+  const VectorXd qdd = forward_dynamics(model, data, q, qd, tau);
+  CHECK_NEAR(M * qdd + nonlinear_effects(model, data, q, qd), tau, tol);
+}
+
 void check_tree(int N, bool branched) {
   const unsigned seed = 2 * N + branched;
   const Model model = random_tree(N, branched, seed);
@@ -153,6 +171,7 @@ void check_tree(int N, bool branched) {
     check_jacobians(model, data, q);
     check_potential_gradient(model, data, q);
     check_momentum_form(model, data, q, qd, tau);
+    check_crba_frames(model, data, q, qd, tau);
   }
 }
 
@@ -164,5 +183,6 @@ int main() {
     check_tree(N, true);
     check_mapped(N);
   }
+  CHECK(split_bodies > 0 && general_bodies > 0);  // both kinds of placement met
   return exit_code();
 }

@@ -32,9 +32,9 @@ struct Data {
   // composite and articulated inertias, per body
   std::vector<Inertia> Ic;
   // crba, per body between the turned frames of Model::crba_body: the placement (general bodies)
-  // or the turn (cos, sin) of q_i + theta_i (split ones)
+  // or the cosine and sine of the turn by q_i + theta_i (split ones)
   std::vector<Transform> X_crba;
-  std::vector<Eigen::Vector2d> crba_turn;
+  VectorXd crba_cos, crba_sin;
   std::vector<Matrix6d> IA;
   std::vector<Vector6d> pA, U, c_bias;
   VectorXd D, u;
