@@ -1,6 +1,7 @@
 #include "robodyn/crba.hpp"
 
 #include "algorithms.hpp"
+#include "inertia_shift.hpp"
 #include "joint.hpp"
 #include "trig.hpp"
 
@@ -52,23 +53,12 @@ Vector6d split_apply_transpose(const CrbaBody& b, const Eigen::Vector2d& t, cons
 }
 
 // parent += X^T Y X for a split placement: Y turned about z, then about x, then moved by r
-// (Inertia::add_transformed with E = 1 after the turns)
 void split_add_transformed(Inertia& parent, const Inertia& Y, const CrbaBody& b, const Eigen::Vector2d& t) {
   const double c = t.x(), s = t.y();
   const Matrix3d I_z = turned<0, 1, 2>(Y.I, c, s, (c - s) * (c + s), 2.0 * c * s);
-  const Matrix3d I_a = turned<1, 2, 0>(I_z, b.c_alpha, -b.s_alpha, b.c_2alpha, -b.s_2alpha);
-  const Vector3d h = to_parent_axes(b, t, Y.h);
-  const Vector3d& r = b.X_tree.r;
-  const Vector3d h_a = h + Y.m * r;
-  const double d = r.dot(h + h_a);
-  for (int a = 0; a < 3; ++a)
-    for (int e = a; e < 3; ++e) {
-      const double v = I_a(a, e) - r[a] * h[e] - h_a[a] * r[e] + (a == e ? d : 0.0);
-      parent.I(a, e) += v;
-      if (a != e) parent.I(e, a) += v;
-    }
-  parent.h += h_a;
-  parent.m += Y.m;
+  const Inertia Z{Y.m, to_parent_axes(b, t, Y.h),
+                  turned<1, 2, 0>(I_z, b.c_alpha, -b.s_alpha, b.c_2alpha, -b.s_2alpha)};
+  detail::add_shifted(parent, Z, b.X_tree.r);
 }
 
 // S_p^T X^T F, the component of the force F carried to the parent's axes that joint p
