@@ -12,12 +12,13 @@ from pathlib import Path
 from . import _core, control
 from .closed_chain import ClosedChainRobot
 from .elastic import ElasticJointRobot, with_rotor_bodies
+from .errors import ModelWarning
 from .parallel import get_num_threads, set_num_threads, threads
 from .robot import Robot
 from .simulation import simulate
 
 __version__: str = _core.__version__
-__all__ = ["ClosedChainRobot", "ElasticJointRobot", "Robot", "__version__", "cmake_prefix", "control", "simulate",
+__all__ = ["ClosedChainRobot", "ElasticJointRobot", "ModelWarning", "Robot", "__version__", "cmake_prefix", "control", "simulate",
            "with_rotor_bodies"]
 __all__ += ["get_num_threads", "set_num_threads", "threads"]
 
