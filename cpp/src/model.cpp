@@ -60,25 +60,41 @@ Matrix3d rotation_x(double c, double s) {
 
 }  // namespace
 
-void validate_inertia(const std::string& body, const BodyInertia& in) {
+void validate_inertia_values(const std::string& body, const BodyInertia& in) {
   const std::string who = "body '" + body + "': ";
   if (!std::isfinite(in.mass)) throw ModelError(who + "mass must be finite, got " + fmt(in.mass));
   if (in.mass < 0.0) throw ModelError(who + "mass must be non-negative, got " + fmt(in.mass));
   require_finite(who + "centre of mass", in.com);
   require_finite(who + "inertia", in.inertia);
   const Matrix3d& I = in.inertia;
-  const double scale = std::max(1.0, I.cwiseAbs().maxCoeff());
-  const double tol = 1e-9 * scale;
-  if ((I - I.transpose()).cwiseAbs().maxCoeff() > tol)
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, I.cwiseAbs().maxCoeff()))
     throw ModelError(who + "inertia tensor is not symmetric");
-  const Vector3d l = Eigen::SelfAdjointEigenSolver<Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
-  if (l(0) < -tol)
-    throw ModelError(who + "inertia tensor is not positive semi-definite (smallest eigenvalue " +
-                     fmt(l(0)) + ")");
-  if (l(0) + l(1) < l(2) - tol)
-    throw ModelError(who + "principal moments violate the triangle inequality (" + fmt(l(0)) + " + " +
-                     fmt(l(1)) + " < " + fmt(l(2)) + ")");
 }
+
+InertiaViolation inertia_violation(const Matrix3d& I, double tol) {
+  const Vector3d l = Eigen::SelfAdjointEigenSolver<Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  if (l(0) < -tol) return {"inertia tensor is not positive semi-definite (smallest eigenvalue " + fmt(l(0)) + ")", -l(0)};
+  if (l(0) + l(1) < l(2) - tol)
+    return {"principal moments violate the triangle inequality (" + fmt(l(0)) + " + " + fmt(l(1)) + " < " +
+                fmt(l(2)) + ")",
+            l(2) - l(0) - l(1)};
+  return {};
+}
+
+void validate_inertia(const std::string& body, const BodyInertia& in) {
+  validate_inertia_values(body, in);
+  const InertiaViolation v = inertia_violation(in.inertia, 1e-9 * std::max(1.0, in.inertia.cwiseAbs().maxCoeff()));
+  if (!v.what.empty()) throw ModelError("body '" + body + "': " + v.what);
+}
+
+namespace {
+
+void check_inertia(const std::string& body, const BodyInertia& in, InertiaCheck check) {
+  if (check == InertiaCheck::Physical) validate_inertia(body, in);
+  else validate_inertia_values(body, in);
+}
+
+}  // namespace
 
 Model::Model(const std::string& base_name) { frames.push_back(Frame{base_name, -1, Placement{}}); }
 
@@ -91,7 +107,9 @@ bool Model::has_frame(const std::string& name) const {
 int Model::frame_id(const std::string& name) const {
   for (std::size_t k = 0; k < frames.size(); ++k)
     if (frames[k].name == name) return static_cast<int>(k);
-  throw ModelError("unknown frame '" + name + "'");
+  std::vector<std::string> names;
+  for (const Frame& f : frames) names.push_back(f.name);
+  throw ModelError("unknown frame '" + name + "'; " + detail::valid_names(name, names, "frames"));
 }
 
 double Model::total_mass() const {
@@ -112,7 +130,8 @@ Placement Model::internal_placement_(int frame) const {
 
 int Model::add_body(const std::string& name, const std::string& parent_name, const std::string& joint_name,
                     JointType type, const Vector3d& axis, const Placement& joint_placement,
-                    const BodyInertia& inertia, const JointLimits& lim, const Placement& body_placement) {
+                    const BodyInertia& inertia, const JointLimits& lim, const Placement& body_placement,
+                    InertiaCheck check) {
   if (has_coordinate_map() || has_motors() || has_friction())
     throw ModelError("body '" + name + "': add every body before the coordinate map, motors and friction");
   if (name.empty() || has_frame(name)) throw ModelError("body name '" + name + "' is empty or already used");
@@ -121,7 +140,7 @@ int Model::add_body(const std::string& name, const std::string& parent_name, con
   const int f = frame_id(parent_name);
   validate_placement("joint '" + joint_name + "' origin", joint_placement);
   validate_placement("body '" + name + "' placement", body_placement);
-  validate_inertia(name, inertia);
+  check_inertia(name, inertia, check);
   require_finite("joint '" + joint_name + "' axis", axis);
   if (axis.norm() < 1e-12) throw ModelError("joint '" + joint_name + "' axis is zero");
   if (std::isnan(lim.lower) || std::isnan(lim.upper) || lim.lower > lim.upper)
@@ -262,11 +281,11 @@ void Model::set_friction(int i, const JointFriction& f) {
 }
 
 int Model::add_fixed_body(const std::string& name, const std::string& parent_name, const Placement& placement,
-                          const BodyInertia& inertia) {
-  validate_inertia(name, inertia);
+                          const BodyInertia& inertia, InertiaCheck check) {
+  check_inertia(name, inertia, check);
   const int id = add_frame(name, parent_name, placement);
   const int body = frames[id].body;
-  if (body >= 0 && inertia.mass > 0.0) {
+  if (body >= 0 && (inertia.mass > 0.0 || !inertia.inertia.isZero(0.0))) {
     // merge: express the link's inertia in the carrying body's internal frame
     const Placement P = internal_placement_(id);
     Inertia merged = I[body];

@@ -39,7 +39,7 @@ inline BodyInertia user_inertia(const Model& model, int i) {
 inline int copy_body(const Model& model, int i, Model& out) {
   return out.add_body(model.body_names[i], parent_frame(model, i), model.joint_names[i], model.joint_type[i],
                       Vector3d::UnitZ(), joint_frame(model, i), user_inertia(model, i), model.limits[i],
-                      model.user_frame[i]);
+                      model.user_frame[i], InertiaCheck::Finite);  // as the model holds it
 }
 
 /// A copy of the tree and frames of `model` (name and gravity too), rebuilt in the order of

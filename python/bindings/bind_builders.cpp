@@ -12,8 +12,24 @@ using namespace pybind11::literals;
 namespace {
 
 urdf::Options urdf_options(const std::string& root, const std::string& tip,
-                           const std::vector<std::string>& locked_joints, const Array& gravity, bool friction) {
-  return {root, tip, locked_joints, fixed_arg<3, 1>(gravity, "gravity"), friction};
+                           const std::vector<std::string>& locked_joints, const Array& gravity, bool friction,
+                           bool strict, bool mimic) {
+  urdf::Options options{root, tip, locked_joints, fixed_arg<3, 1>(gravity, "gravity"), friction};
+  options.strict = strict;
+  options.mimic = mimic;
+  return options;
+}
+
+// The model and its warnings as (kind, message, name, links, on_base, size) tuples, kind "inertia" or "mimic".
+template <typename Load>
+py::tuple with_warnings(Load&& load) {
+  std::vector<urdf::LoadWarning> warnings;
+  Model model = load(&warnings);
+  py::list out;
+  for (const urdf::LoadWarning& w : warnings)
+    out.append(py::make_tuple(w.kind == urdf::LoadWarning::Kind::Inertia ? "inertia" : "mimic", w.message, w.name,
+                              w.links, w.on_base, w.size));
+  return py::make_tuple(std::move(model), out);
 }
 
 }  // namespace
@@ -22,19 +38,24 @@ void bind_builders(py::module_& m) {
   m.def(
       "urdf_load",
       [](const std::string& path, const std::string& root, const std::string& tip,
-         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction) {
-        return urdf::load(path, urdf_options(root, tip, locked_joints, gravity, friction));
+         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction, bool strict, bool mimic) {
+        const urdf::Options options = urdf_options(root, tip, locked_joints, gravity, friction, strict, mimic);
+        return with_warnings([&](auto* warnings) { return urdf::load(path, options, warnings); });
       },
-      "path"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a,
-      "A fixed-base model from a URDF file; `root`/`tip` (empty: the whole tree) extract a chain, "
-      "`locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>.");
+      "path"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a, "strict"_a, "mimic"_a,
+      "A fixed-base model from a URDF file and its warnings: (model, [(kind, message, name, links, on_base, "
+      "size), ...]). `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position "
+      "0, `friction` reads <dynamics damping friction>, `strict` refuses unphysical inertias, `mimic` maps "
+      "<mimic> joints onto their masters.");
   m.def(
       "urdf_load_string",
       [](const std::string& xml, const std::string& root, const std::string& tip,
-         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction) {
-        return urdf::load_string(xml, urdf_options(root, tip, locked_joints, gravity, friction));
+         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction, bool strict, bool mimic) {
+        const urdf::Options options = urdf_options(root, tip, locked_joints, gravity, friction, strict, mimic);
+        return with_warnings([&](auto* warnings) { return urdf::load_string(xml, options, warnings); });
       },
-      "xml"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a, "The same as urdf_load from URDF XML text.");
+      "xml"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a, "strict"_a, "mimic"_a,
+      "The same as urdf_load from URDF XML text.");
 
   m.def("tree_model", &tree_model, "model"_a,
         "The kinematic tree alone, one coordinate per joint (q_tree): bodies, frames, gravity and end effector, "

@@ -24,6 +24,11 @@ using Eigen::VectorXd;
 
 enum class JointType { Revolute, Prismatic };
 
+/// What the builders require of inertial parameters: Physical, finite values that a rigid body
+/// can have (validate_inertia); Finite, finite values with mass >= 0 only (a robot file's body
+/// as written, whose consistency its loader reports: urdf::load).
+enum class InertiaCheck { Physical, Finite };
+
 /// Position, velocity and effort limits of one joint (infinite when unknown).
 struct JointLimits {
   double lower = -std::numeric_limits<double>::infinity();
@@ -105,16 +110,17 @@ class Model {
   /// link or the base); `joint_placement` places the joint frame in that frame;
   /// `axis` is the joint axis in the joint frame; `body_placement` places the body
   /// frame in the moving joint frame (identity in URDF). `inertia` is given in the body
-  /// frame. Returns the body index.
+  /// frame and checked by `check`. Returns the body index.
   int add_body(const std::string& name, const std::string& parent, const std::string& joint_name,
                JointType type, const Vector3d& axis, const Placement& joint_placement,
                const BodyInertia& inertia, const JointLimits& limits = {},
-               const Placement& body_placement = {});
+               const Placement& body_placement = {}, InertiaCheck check = InertiaCheck::Physical);
 
-  /// Adds a link welded to `parent`: its inertia is merged into the moving body that
-  /// carries it and it stays reachable as a frame. Returns the frame index.
+  /// Adds a link welded to `parent`: its inertia (a massless link's rotational inertia too) is
+  /// merged into the moving body that carries it and it stays reachable as a frame. Returns the
+  /// frame index.
   int add_fixed_body(const std::string& name, const std::string& parent, const Placement& placement,
-                     const BodyInertia& inertia);
+                     const BodyInertia& inertia, InertiaCheck check = InertiaCheck::Physical);
 
   /// Adds a massless named frame (a tool point, a sensor).
   int add_frame(const std::string& name, const std::string& parent, const Placement& placement);
@@ -183,7 +189,21 @@ Model tree_model(const Model& model);
 
 /// Throws ModelError unless the inertial parameters are physical: finite, mass >= 0,
 /// inertia symmetric, positive semi-definite and obeying the triangle inequalities of
-/// principal moments (rods, point masses and massless links pass).
+/// principal moments (rods, point masses and massless links pass), to 1e-9 max(1, |I|).
 void validate_inertia(const std::string& body, const BodyInertia& inertia);
+
+/// Throws ModelError unless the inertial parameters are finite with mass >= 0 and a symmetric
+/// inertia tensor: what every body needs, physical or not.
+void validate_inertia_values(const std::string& body, const BodyInertia& inertia);
+
+/// How far a rotational inertia about the centre of mass is from one a rigid body can have:
+/// its principal moments l1 <= l2 <= l3 must satisfy l1 >= 0 and l1 + l2 >= l3. `what` says
+/// which condition fails and by how much (empty: none fails by more than `tolerance`), `size`
+/// is the amount, -l1 or l3 - l1 - l2 (kg m^2).
+struct InertiaViolation {
+  std::string what;
+  double size = 0.0;
+};
+InertiaViolation inertia_violation(const Matrix3d& inertia, double tolerance);
 
 }  // namespace robodyn
