@@ -1,15 +1,18 @@
 """The robodyn command line.
 
-    robodyn inspect <built-in | robot.urdf> [--root R] [--tip T] [--lock J1,J2] [--no-bounds]
+    robodyn inspect ROBOT [--root R] [--tip T] [--lock J1,J2] [--no-friction] [--no-bounds]
     robodyn bench [robodyn_bench arguments]       (also the robodyn_bench console script)
-    robodyn simulate <built-in | robot.urdf> [--t-final 5] [--dt 1e-3] [--control pdgravity]
-                     [--q0 Q1,Q2,...] [--out run.csv] [--plot run.png]
+    robodyn simulate ROBOT [--t-final 5] [--dt 1e-3] [--control pdgravity] [--q0 Q1,Q2,...]
+                     [--q-ref Q1,Q2,...] [--root R] [--tip T] [--lock J1,J2] [--no-friction]
+                     [--out run.csv] [--plot run.png]
     robodyn demo [--out demo] [--nodes 81] [--energy-duration T]
-    robodyn torques | scale | optimize <built-in | robot.urdf> [--q0 ...] [--q1 ...] [--duration T]
-                     [--tau-max T1,T2,...] [--objective time | energy] ...
+    robodyn torques | scale | optimize ROBOT [--q0 ...] [--q1 ...] [--duration T]
+                     [--tau-max T1,T2,...] [--objective time | energy] [--root ...] ...
 
-``inspect`` prints a robot's joints, masses, M(q) and g(q) at its home configuration, the
-structure of M and g and the bounds on the dynamic terms (robodyn.analysis);
+ROBOT is a built-in model (robodyn.models), a robot of example-robot-data by name (panda, ur5,
+..., robodyn.models.EXAMPLE_ROBOTS), a URDF file, or an MJCF file (.xml, .mjcf). ``inspect``
+prints a robot's joints, masses, the leaves of its tree, its friction, M(q) and g(q) at its home
+configuration, the structure of M and g and the bounds on the dynamic terms (robodyn.analysis);
 ``bench`` runs the compiled microbenchmark installed with the package.
 """
 
@@ -17,32 +20,105 @@ import argparse
 import inspect
 import os
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import NamedTuple, Optional
 
 import numpy as np
 
 from . import _core, analysis, models
+from ._names import unknown
+from .models import example_robots_dir
 from .robot import Robot
 
-ROBOTS_SUBDIR = Path("cmeel.prefix", "share", "example-robot-data", "robots")
-PANDA_FINGERS = "panda_finger_joint1,panda_finger_joint2"
+MJCF_SUFFIXES = (".xml", ".mjcf")
+ROBOT_HELP = ("a built-in model, an example-robot-data robot (panda, ur5, ...: robodyn.models.names()), "
+              "a URDF file or an MJCF file (.xml, .mjcf)")
 
 
 class UsageError(Exception):
     """A bad command line: printed without a traceback, exit status 2."""
 
 
-# ---- inspect ----
-def load_robot(spec, root=None, tip=None, locked_joints=()):
-    """A built-in model by name, or the robot of a URDF file."""
-    if spec in models.names():
-        if root or tip or locked_joints:
-            raise UsageError("--root, --tip and --lock apply to URDF files, not to built-in models")
-        return _build_builtin(spec)
-    if not Path(spec).is_file():
-        raise UsageError(f"'{spec}' is neither a built-in model ({', '.join(models.names())}) nor a URDF file")
+# ---- loading a robot: one helper for every command ----
+class UrdfTree(NamedTuple):
+    """The names of a URDF file and its tree: the parent link of each child link."""
+
+    links: list
+    joints: list
+    parent: dict
+
+
+def urdf_tree(path: Path) -> Optional[UrdfTree]:
+    """The links, joints and link tree of a URDF file; None when it is no XML (the loader then
+    says what is wrong)."""
     try:
-        return Robot.from_urdf(Path(spec), root=root, tip=tip, locked_joints=locked_joints)
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError):
+        return None
+    joints = root.findall("joint")
+    ends = [(j.find("parent"), j.find("child")) for j in joints]
+    parent = {child.get("link"): up.get("link") for up, child in ends if up is not None and child is not None}
+    return UrdfTree([link.get("name") for link in root.findall("link")], [j.get("name") for j in joints], parent)
+
+
+def _not_a_file(path: Path) -> str:
+    """Why `path` cannot be read as a robot file."""
+    if not path.exists():
+        return "no such file"
+    return "a directory" if path.is_dir() else "not a regular file"
+
+
+def robot_source(spec: str) -> tuple:
+    """What a ROBOT argument names: ("built-in", None), ("example-robot-data", its URDF),
+    ("URDF", path) or ("MJCF", path); a UsageError, closest names first, when it names nothing."""
+    if spec in models.names():
+        path = models.example_robot_urdf(spec)
+        return ("built-in", None) if path is None else ("example-robot-data", path)
+    path = Path(spec)
+    if not path.is_file():
+        raise UsageError(f"'{spec}' is neither a model nor a robot file ({_not_a_file(path)}); "
+                         f"{models._choices(spec)}")
+    if not os.access(path, os.R_OK):
+        raise UsageError(f"'{spec}': the file is not readable (permissions)")
+    return ("MJCF", path) if path.suffix.lower() in MJCF_SUFFIXES else ("URDF", path)
+
+
+def _check_urdf_names(path: Path, options: dict) -> None:
+    """--root, --tip and --lock name links and joints of the URDF file: else a UsageError listing
+    the valid names, the closest first."""
+    tree = urdf_tree(path)
+    if tree is None:
+        return
+    for option, key in (("--root", "root"), ("--tip", "tip")):
+        if key in options and options[key] not in tree.links:
+            raise UsageError(f"{option}: {unknown('link', options[key], tree.links)}")
+    for name in options.get("locked_joints", ()):
+        if name not in tree.joints:
+            raise UsageError(f"--lock: {unknown('joint', name, tree.joints)}")
+
+
+def load_robot(spec: str, root: Optional[str] = None, tip: Optional[str] = None,
+               locked_joints: Optional[list] = None, friction: bool = True) -> Robot:
+    """The robot of a ROBOT argument (robot_source). root, tip and locked_joints (None: the file's
+    whole tree, no joint locked, or an example-robot-data robot's defaults) as Robot.from_urdf takes
+    them; friction=False leaves out the friction of the file."""
+    kind, path = robot_source(spec)
+    chain = {key: value for key, value in (("root", root), ("tip", tip), ("locked_joints", locked_joints))
+             if value is not None}
+    if chain and kind in ("built-in", "MJCF"):
+        raise UsageError(f"--root, --tip and --lock apply to URDF files and example-robot-data robots, "
+                         f"not to {'built-in models' if kind == 'built-in' else 'MJCF files'}")
+    if kind == "built-in":
+        return _build_builtin(spec)
+    if kind != "MJCF":
+        _check_urdf_names(path, chain)
+    try:
+        if kind == "MJCF":
+            return Robot.from_mjcf(path, friction=friction)
+        if kind == "example-robot-data":
+            return models.get(spec, friction=friction, **chain)
+        return Robot.from_urdf(path, friction=friction, **chain)
     except ValueError as error:
         raise UsageError(f"{spec}: {error}") from None
 
@@ -55,6 +131,25 @@ def _build_builtin(name):
     return builder()
 
 
+def add_robot_arguments(parser: argparse.ArgumentParser) -> None:
+    """ROBOT and the options that shape it: --root, --tip, --lock, --no-friction."""
+    parser.add_argument("robot", help=ROBOT_HELP)
+    parser.add_argument("--root", help="URDF link where the chain starts (default: the URDF root)")
+    parser.add_argument("--tip", help="URDF link where the chain ends, the end effector (default: the whole tree)")
+    parser.add_argument("--lock", metavar="J1,J2",
+                        help="URDF joints welded at q = 0 (replaces an example-robot-data robot's default; "
+                             "--lock= locks none)")
+    parser.add_argument("--no-friction", action="store_true",
+                        help="leave out the friction of the file (URDF <dynamics>, MJCF damping and frictionloss)")
+
+
+def robot_from_args(args: argparse.Namespace) -> Robot:
+    """The robot of a command's parsed add_robot_arguments."""
+    locked = None if args.lock is None else [j for j in args.lock.split(",") if j]
+    return load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=locked, friction=not args.no_friction)
+
+
+# ---- inspect ----
 def home_configuration(lower, upper):
     """q = 0 where 0 lies within the limits, else the mid-range (the finite bound if one is
     infinite). Returns (q, moved), moved[i] telling which joints left 0."""
@@ -147,16 +242,69 @@ def _bounds(robot):
     return [title] + ["  " + row for row in str(bounds).splitlines()]
 
 
-def summary(robot, label, bounds=True):
+def frame_parents(robot, tree=None):
+    """{frame: its parent frame} for every frame but the base. From the URDF's joints when the
+    robot came from a URDF file (`tree`, a UrdfTree); else from the model's body tree (its parent
+    bodies and the body each frame is welded to), where a frame welded to a body hangs off it."""
+    state = robot._model.__getstate__()  # the body tree and each frame's body, bound for pickling
+    frames, body_of, parent_body = state["frame_names"], state["frame_bodies"], state["parent"]
+    if tree is not None:
+        return {f: tree.parent[f] for f in frames[1:] if tree.parent.get(f) in frames}
+    names = [frames[0]] + robot.body_names  # the frame of body b is names[b + 1], the base's names[0]
+    parents = {}
+    for frame, b in zip(frames[1:], body_of[1:]):
+        is_body = b >= 0 and frame == names[b + 1]
+        parents[frame] = names[parent_body[b] + 1] if is_body else names[b + 1]
+    return parents
+
+
+def tree_leaves(robot, tree=None):
+    """The frames without children (frame_parents), in frame order: the candidates for the end effector."""
+    parents = frame_parents(robot, tree)
+    has_children = set(parents.values())
+    return [f for f in robot.frame_names[1:] if f not in has_children]
+
+
+def _leaves(robot, tree):
+    ee = robot.end_effector
+    leaves = tree_leaves(robot, tree)
+    title = ("leaves of the kinematic tree (frames without children, the candidates for the end effector; "
+             "choose with --tip (URDF) or robot.end_effector = NAME)")
+    lines = [f"  {leaf}" + ("  (end effector)" if leaf == ee else "") for leaf in leaves]
+    return [title] + lines + ([] if ee in leaves else [f"  end effector '{ee}' is not a leaf"])
+
+
+# where a robot's friction comes from, and the loader call that leaves it out
+URDF_FRICTION = ("the URDF's <dynamics damping friction> tags", "Robot.from_urdf(..., friction=False)")
+FRICTION_SOURCES = {"URDF": URDF_FRICTION, "example-robot-data": URDF_FRICTION,
+                    "MJCF": ("the MJCF's damping and frictionloss", "Robot.from_mjcf(..., friction=False)")}
+
+
+def _friction(robot, kind):
+    """The joint friction a file brought, and how to leave it out; nothing when there is none."""
+    f = robot.friction
+    if not (f.viscous.any() or f.coulomb.any() or f.coulomb_negative.any()):
+        return []
+    origin, off = FRICTION_SOURCES.get(kind, ("the model", "robot.set_friction()"))
+    title = (f"joint friction from {origin}, in inverse and forward dynamics (viscous in N m s/rad or N s/m, "
+             f"Coulomb in N m or N; turn it off: --no-friction, or {off})")
+    rows = [[name, _num(f.viscous[i]), _num(f.coulomb[i]), _num(f.coulomb_negative[i])]
+            for i, name in enumerate(robot.joint_names)]
+    return [title] + _table(rows, ["joint", "viscous", "Coulomb (v > 0)", "Coulomb (v < 0)"])
+
+
+def summary(robot, label, bounds=True, source=("built-in", None)):
     """The text printed by `robodyn inspect`; `label` names a robot that has no name; `bounds`
-    adds the bounds on the dynamic terms."""
+    adds the bounds on the dynamic terms; `source` is robot_source's (kind, path) of the robot."""
+    kind, path = source
+    tree = urdf_tree(path) if kind in ("URDF", "example-robot-data") else None
     limits = robot.limits
     q, moved = home_configuration(limits.lower, limits.upper)
     header = (f"{robot.name or label}: {robot.dof} dof, total mass {_num(robot.total_mass)} kg, "
               f"gravity ({', '.join(_num(x) for x in robot.gravity)}) m/s^2, end effector '{robot.end_effector}'")
-    sections = [[header], _joints(robot, q), _masses(robot), _home(robot, q, moved), _dynamics(robot, q),
-                _structure(robot)] + ([_bounds(robot)] if bounds else [])
-    return "\n\n".join("\n".join(lines) for lines in sections)
+    sections = [[header], _joints(robot, q), _masses(robot), _leaves(robot, tree), _friction(robot, kind),
+                _home(robot, q, moved), _dynamics(robot, q), _structure(robot)] + ([_bounds(robot)] if bounds else [])
+    return "\n\n".join("\n".join(lines) for lines in sections if lines)
 
 
 # ---- bench ----
@@ -164,15 +312,6 @@ def bench_executable():
     """<robodyn package dir>/bin/robodyn_bench, installed beside the compiled module (in an
     editable install the Python sources live elsewhere)."""
     return Path(_core.__file__).resolve().parent / "bin" / ("robodyn_bench.exe" if os.name == "nt" else "robodyn_bench")
-
-
-def example_robots_dir():
-    """<site-packages>/cmeel.prefix/share/example-robot-data/robots, or None."""
-    for entry in sys.path:
-        candidate = Path(entry) / ROBOTS_SUBDIR
-        if candidate.is_dir():
-            return candidate
-    return None
 
 
 BENCH_CHAINS = "2,7,15,30,60"  # robodyn_bench's default random chains
@@ -185,11 +324,10 @@ def bench_arguments(args, robots_dir):
     names_robot = any(a == "--panda" or (not a.startswith("-") and "=" in a) for a in args)
     if names_robot or robots_dir is None:
         return list(args)
-    panda = robots_dir / "panda_description" / "urdf" / "panda.urdf"
-    ur5 = robots_dir / "ur_description" / "urdf" / "ur5_robot.urdf"
+    panda, ur5 = (robots_dir / models.EXAMPLE_ROBOTS[name].urdf for name in ("panda", "ur5"))
     defaults = []
     if panda.is_file():
-        defaults += ["--lock", PANDA_FINGERS, f"panda={panda}"]
+        defaults += ["--lock", ",".join(models.EXAMPLE_ROBOTS["panda"].locked_joints), f"panda={panda}"]
     if ur5.is_file():
         defaults += [f"ur5={ur5}"]
     if defaults and "--chains" not in args:
@@ -211,20 +349,29 @@ def bench_main(argv=None):
 SIMULATION_CONTROLS = ("none", "pd", "pdgravity")
 
 
+def start_offset(q_ref, lower, upper, prismatic):
+    """The default start of `robodyn simulate`: q_ref with each joint moved by 0.2 rad (prismatic:
+    0.05 m) up, or down where that leaves the limits, so that the controller has an error to remove."""
+    step = np.where(prismatic, 0.05, 0.2)
+    return np.where(q_ref + step <= upper, q_ref + step, np.maximum(q_ref - step, lower))
+
+
 def simulate_main(args):
-    """`robodyn simulate`: the robot from q0 (default: home) at rest under zero torque, PD or
-    PD + gravity compensation towards the home configuration (q = 0, or the mid-range of the
-    limits where 0 lies outside them), with gains scaled to the robot, Kp = omega^2 diag(M(q_ref))
-    and Kd = 2 omega diag(M(q_ref)) (critical damping of each joint alone); writes t, q, qd (, z),
-    tau and energy as CSV."""
+    """`robodyn simulate`: the robot from q0 at rest under zero torque, PD or PD + gravity
+    compensation towards q_ref (default: home, q = 0 or the mid-range of the limits where 0 lies
+    outside them; default q0: q_ref offset by start_offset), with gains scaled to the robot,
+    Kp = omega^2 diag(M(q_ref)) and Kd = 2 omega diag(M(q_ref)) (critical damping of each joint
+    alone); writes t, q, qd (, z), tau and energy as CSV."""
     from . import control, simulation
 
     try:
-        robot = load_robot(args.robot)
-        q_ref, _ = home_configuration(robot.limits.lower, robot.limits.upper)
-        q0 = q_ref if args.q0 is None else np.array([float(v) for v in args.q0.split(",")])
-        if q0.shape != (robot.dof,):
-            raise UsageError(f"--q0 has {q0.size} values, the robot has {robot.dof} joints")
+        robot = robot_from_args(args)
+        limits = robot.limits
+        home, _ = home_configuration(limits.lower, limits.upper)
+        q_ref = home if args.q_ref is None else _values(args.q_ref, "--q-ref", robot.dof, repeat=False)
+        prismatic = np.array([kind == "prismatic" for kind in robot.joint_types], dtype=bool)
+        q0 = (start_offset(q_ref, limits.lower, limits.upper, prismatic) if args.q0 is None
+              else _values(args.q0, "--q0", robot.dof, repeat=False))
         inertia = np.diag(robot.mass_matrix(q_ref))
         Kp, Kd = args.omega**2 * inertia, 2.0 * args.omega * inertia
         controller = {"none": None, "pd": control.PD(Kp, Kd, q_ref), "pdgravity": control.PDGravity(Kp, Kd, q_ref)}
@@ -240,8 +387,10 @@ def simulate_main(args):
     table = np.column_stack([res.t, res.x, res.u, res.energy])
     if args.out:
         np.savetxt(args.out, table, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
+    towards = "" if args.control == "none" else f" towards q_ref = [{', '.join(_num(v) for v in q_ref)}]"
     print(f"{robot.name or args.robot}: {args.t_final:g} s, {res.stats.steps} steps ({args.method}), control "
-          f"{args.control}; q(t_final) = [{', '.join(_num(v) for v in res.x[-1, :robot.dof])}], "
+          f"{args.control} from q0 = [{', '.join(_num(v) for v in q0)}]{towards}; "
+          f"q(t_final) = [{', '.join(_num(v) for v in res.x[-1, :robot.dof])}], "
           f"energy {_num(res.energy[0])} -> {_num(res.energy[-1])} J")
     if args.plot:
         try:
@@ -254,15 +403,19 @@ def simulate_main(args):
 
 def _add_simulate_parser(commands):
     run = commands.add_parser("simulate", help="simulate a robot under zero torque, PD or PD + gravity compensation")
-    run.add_argument("robot", help=f"a built-in model ({', '.join(models.names())}) or a URDF file")
+    add_robot_arguments(run)
     run.add_argument("--t-final", type=float, default=5.0, help="duration [s] (default 5)")
     run.add_argument("--dt", type=float, default=1e-3, help="step and output interval [s] (default 1e-3)")
     run.add_argument("--method", choices=("rk4", "rk45"), default="rk4", help="integrator (default rk4)")
     run.add_argument("--control", choices=SIMULATION_CONTROLS, default="pdgravity",
-                     help="zero torque, PD or PD + gravity compensation towards home (default pdgravity)")
+                     help="zero torque, PD or PD + gravity compensation towards --q-ref (default pdgravity)")
     run.add_argument("--omega", type=float, default=10.0,
                      help="closed-loop natural frequency [rad/s]: Kp = omega^2 M_ii, Kd = 2 omega M_ii (default 10)")
-    run.add_argument("--q0", metavar="Q1,Q2,...", help="initial joint positions, at rest (default: home)")
+    run.add_argument("--q0", metavar="Q1,Q2,...",
+                     help="initial joint positions, at rest (default: q_ref with each joint moved by 0.2 rad or "
+                          "0.05 m within its limits)")
+    run.add_argument("--q-ref", metavar="Q1,Q2,...",
+                     help="the PD reference (default: home, q = 0 or the mid-range where 0 is outside the limits)")
     run.add_argument("--out", metavar="run.csv", help="write t, q, qd, tau, energy as CSV")
     run.add_argument("--plot", metavar="run.png", help="plot q, tau and energy (needs matplotlib)")
 
@@ -271,13 +424,13 @@ def _add_simulate_parser(commands):
 MOTION_PROFILES = ("cubic", "quintic")
 
 
-def _values(text, name, n):
-    """Comma-separated numbers for the n joints; a single number is repeated."""
+def _values(text, name, n, repeat=True):
+    """Comma-separated numbers for the n joints; a single number is repeated (when `repeat`)."""
     try:
         values = np.array([float(v) for v in text.split(",")])
     except ValueError:
         raise UsageError(f"{name} must be comma-separated numbers, got '{text}'") from None
-    if values.size == 1:
+    if repeat and values.size == 1:
         values = np.full(n, values[0])
     if values.size != n:
         raise UsageError(f"{name} has {values.size} values, the robot has {n} joints")
@@ -354,7 +507,7 @@ def _outputs(args, command, robot, motion, tau_max, title, extra=()):
 def torques_main(args):
     """`robodyn torques`: tau and g along a rest-to-rest cubic or quintic (inverse dynamics)."""
     try:
-        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=[j for j in args.lock.split(",") if j])
+        robot = robot_from_args(args)
         q0, q1, duration, tau_max = motion_task(args, robot)
         traj = _motion_profile(args, q0, q1, duration)
     except (UsageError, ValueError) as error:
@@ -379,7 +532,7 @@ def scale_main(args):
     """`robodyn scale`: the smallest uniform time scaling k of a cubic or quintic under torque limits."""
     from . import time_scaling
     try:
-        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=[j for j in args.lock.split(",") if j])
+        robot = robot_from_args(args)
         q0, q1, duration, tau_max = motion_task(args, robot)
         if tau_max is None:
             raise UsageError("the robot's effort limits are unknown: give --tau-max")
@@ -415,7 +568,7 @@ def optimize_main(args):
     """`robodyn optimize`: the minimum-time or minimum-energy motion (robodyn.optimal, IPOPT)."""
     from . import optimal, time_scaling
     try:
-        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=[j for j in args.lock.split(",") if j])
+        robot = robot_from_args(args)
         q0, q1, duration, tau_max = motion_task(args, robot)
         qd_max = None if args.qd_max is None else _values(args.qd_max, "--qd-max", robot.dof)
         if args.objective == "time":
@@ -463,7 +616,6 @@ def demo_main(args):
 
 
 def _add_motion_parsers(commands):
-    robot_help = f"a built-in model ({', '.join(models.names())}) or a URDF file"
     demo = commands.add_parser("demo", help="the lecture's time-scaling example end to end: figures and report.md")
     demo.add_argument("--out", default="demo", help="output folder (default demo)")
     demo.add_argument("--nodes", type=int, default=81, help="nodes of the optimal-control transcription (default 81)")
@@ -475,7 +627,7 @@ def _add_motion_parsers(commands):
     parsers = {}
     for name, text in helps.items():
         cmd = parsers[name] = commands.add_parser(name, help=text)
-        cmd.add_argument("robot", help=robot_help)
+        add_robot_arguments(cmd)
         cmd.add_argument("--q0", metavar="Q1,Q2,...", help="start configuration (default: home; planar_2r: the lecture's)")
         cmd.add_argument("--q1", metavar="Q1,Q2,...", help="goal configuration (needed but for planar_2r)")
         cmd.add_argument("--duration", type=float, help="duration T [s] (default 1; planar_2r: the lecture's 0.5)")
@@ -483,9 +635,6 @@ def _add_motion_parsers(commands):
         cmd.add_argument("--tau-max", metavar="T1,T2,...",
                          help="torque limits (default: the effort limits; planar_2r: the lecture's 20,10)")
         cmd.add_argument("--samples", type=int, default=501, help="samples along the motion (default 501)")
-        cmd.add_argument("--root", help="URDF link where the chain starts")
-        cmd.add_argument("--tip", help="URDF link where the chain ends")
-        cmd.add_argument("--lock", default="", metavar="J1,J2", help="URDF joints welded at q = 0")
     parsers["torques"].add_argument("--out", metavar="torques.csv", help="write t, q, qd, qdd, tau, g as CSV")
     parsers["torques"].add_argument("--plot", metavar="torques.png", help="plot tau and g (needs matplotlib)")
     parsers["scale"].add_argument("--tau-min", metavar="T1,T2,...",
@@ -506,11 +655,9 @@ MOTION_COMMANDS = {"demo": demo_main, "torques": torques_main, "scale": scale_ma
 def _parser():
     parser = argparse.ArgumentParser(prog="robodyn", description="Dynamics of robot manipulators.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="command")
-    show = commands.add_parser("inspect", help="summary of a robot: joints, masses, M(q) and g(q) at home, couplings, bounds")
-    show.add_argument("robot", help=f"a built-in model ({', '.join(models.names())}) or a URDF file")
-    show.add_argument("--root", help="URDF link where the chain starts (default: the URDF root)")
-    show.add_argument("--tip", help="URDF link where the chain ends (default: the whole tree)")
-    show.add_argument("--lock", default="", metavar="J1,J2", help="URDF joints welded at q = 0")
+    show = commands.add_parser("inspect", help="summary of a robot: joints, masses, leaves, friction, M(q) and g(q) "
+                                               "at home, couplings, bounds")
+    add_robot_arguments(show)
     show.add_argument("--no-bounds", action="store_true", help="skip the bounds on the dynamic terms")
     commands.add_parser("bench", add_help=False, help="run robodyn_bench (arguments are passed through)")
     _add_simulate_parser(commands)
@@ -529,10 +676,9 @@ def main(argv=None):
     if args.command in MOTION_COMMANDS:
         return MOTION_COMMANDS[args.command](args)
     try:
-        locked = [j for j in args.lock.split(",") if j]
-        robot = load_robot(args.robot, root=args.root, tip=args.tip, locked_joints=locked)
+        robot = robot_from_args(args)
     except UsageError as error:
         print(f"robodyn inspect: {error}", file=sys.stderr)
         return 2
-    print(summary(robot, args.robot, bounds=not args.no_bounds))
+    print(summary(robot, args.robot, bounds=not args.no_bounds, source=robot_source(args.robot)))
     return 0

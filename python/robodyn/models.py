@@ -1,23 +1,33 @@
-"""Built-in robots: the lecture's planar and coupling examples, and the PUMA 560.
+"""Built-in robots: the lecture's planar and coupling examples, and the PUMA 560; and, when the
+example-robot-data package is installed, its arms by name (:data:`EXAMPLE_ROBOTS`).
 
 Every builder returns a :class:`robodyn.Robot` whose ``name`` is its built-in name. Planar models
 move in the vertical x-y plane with gravity along -y and q = 0 stretched along +x (DESIGN.md §4);
-spatial arms have gravity along -z. ``get(name, **kwargs)`` builds a model by name and
+spatial arms have gravity along -z. ``get(name, **kwargs)`` builds or loads a model by name and
 ``names()`` lists them.
 """
 
 import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Optional
 
 import numpy as np
 
 from . import _core
+from ._names import closest_first
 from .robot import Robot
 
 __all__ = [
+    "EXAMPLE_ROBOTS",
+    "ExampleRobot",
     "PUMA560_DRIVES",
     "articulated_3r",
     "cartesian",
     "cartesian_skew",
+    "example_robot_urdf",
+    "example_robots_dir",
     "get",
     "names",
     "planar",
@@ -345,6 +355,85 @@ def puma560():
     return robot
 
 
+# ---- the robots of example-robot-data ----
+ROBOTS_SUBDIR = Path("cmeel.prefix", "share", "example-robot-data", "robots")
+
+
+@dataclass(frozen=True)
+class ExampleRobot:
+    """How :func:`get` loads a robot of example-robot-data: its URDF file (relative to the
+    package's robots folder), the joints welded at q = 0 and the end-effector frame."""
+
+    urdf: str
+    end_effector: str
+    locked_joints: tuple[str, ...] = ()
+
+
+#: The robots of example-robot-data that :func:`get` loads by name, fixed base, friction from the
+#: files' <dynamics> tags. Grippers are locked so that each is its arm; the end effector is the
+#: file's tool frame where it has one (the Panda's TCP, the UR's tool0), else the flange.
+EXAMPLE_ROBOTS = {
+    # Franka Emika Panda, 7 dof: the two finger joints locked; the TCP between the fingers
+    "panda": ExampleRobot("panda_description/urdf/panda.urdf", "panda_hand_tcp",
+                          ("panda_finger_joint1", "panda_finger_joint2")),
+    # Universal Robots UR3, UR5, UR10, 6 dof: tool0, the ROS-Industrial tool flange
+    "ur3": ExampleRobot("ur_description/urdf/ur3_robot.urdf", "tool0"),
+    "ur5": ExampleRobot("ur_description/urdf/ur5_robot.urdf", "tool0"),
+    "ur10": ExampleRobot("ur_description/urdf/ur10_robot.urdf", "tool0"),
+    # PAL Talos's left arm from the shoulder link, 6 dof: the gripper locked; its tool frame
+    "talos_left_arm": ExampleRobot("talos_data/robots/talos_left_arm.urdf", "wrist_left_ft_tool_link",
+                                   ("gripper_left_joint",)),
+    # Kinova Jaco j2s6s200, 6 dof (fingers fixed in the file): its end-effector frame
+    "kinova": ExampleRobot("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector"),
+    # UFactory xArm 7, 7 dof: its end-effector frame
+    "xarm7": ExampleRobot("xarm_description/urdf/xarm7.urdf", "link_eef"),
+    # Unitree Z1, 6 dof: the gripper joint locked; the gripper body
+    "z1": ExampleRobot("z1_description/urdf/z1.urdf", "gripperStator", ("jointGripper",)),
+    # SO-100 and SO-101 (LeRobot), 5 dof: the jaw joint "gripper" locked; the gripper
+    "so100": ExampleRobot("so_arm_description/urdf/so100.urdf", "gripper", ("gripper",)),
+    "so101": ExampleRobot("so_arm_description/urdf/so101.urdf", "gripper_frame_link", ("gripper",)),
+    # a double pendulum, 2 dof (continuous joints: double_pendulum.urdf limits both to [0, 0]), and
+    # the TriFinger's finger (finger_edu), 3 dof
+    "double_pendulum": ExampleRobot("double_pendulum_description/urdf/double_pendulum_continuous.urdf", "link2"),
+    "finger_edu": ExampleRobot("finger_edu_description/robots/finger_edu.urdf", "finger_tip_link"),
+}
+
+
+def example_robots_dir() -> Optional[Path]:
+    """<site-packages>/cmeel.prefix/share/example-robot-data/robots of this interpreter, or None
+    when example-robot-data is not installed."""
+    for entry in sys.path:
+        candidate = Path(entry) / ROBOTS_SUBDIR
+        if candidate.is_dir():
+            return candidate
+    return None
+
+
+def _example_robots() -> dict:
+    """{name: URDF path} of the robots of EXAMPLE_ROBOTS whose file is installed."""
+    robots = example_robots_dir()
+    if robots is None:
+        return {}
+    paths = {name: robots / entry.urdf for name, entry in EXAMPLE_ROBOTS.items()}
+    return {name: path for name, path in paths.items() if path.is_file()}
+
+
+def example_robot_urdf(name: str) -> Optional[Path]:
+    """The URDF file of the example-robot-data robot `name`, None when it is not installed."""
+    return _example_robots().get(name)
+
+
+def _load_example(name: str, path: Path, **options) -> Robot:
+    """The robot `name` of example-robot-data, the defaults of EXAMPLE_ROBOTS overridden by any
+    keyword of Robot.from_urdf; its end effector is the table's unless `tip` is given."""
+    entry = EXAMPLE_ROBOTS[name]
+    robot = Robot.from_urdf(path, **{"locked_joints": entry.locked_joints, **options})
+    if options.get("tip") is None:
+        robot.end_effector = entry.end_effector
+    robot.name = name
+    return robot
+
+
 # ---- by name ----
 _BUILDERS = {
     "articulated_3r": articulated_3r,
@@ -358,15 +447,29 @@ _BUILDERS = {
 }
 
 
-def names():
-    """The names of the built-in models, sorted."""
-    return sorted(_BUILDERS)
+def names() -> list[str]:
+    """The names :func:`get` accepts, sorted: the built-in models and the robots of
+    :data:`EXAMPLE_ROBOTS` whose files are installed."""
+    return sorted([*_BUILDERS, *_example_robots()])
 
 
-def get(name, **kwargs):
-    """The built-in model `name` built with `kwargs`, e.g. ``get("planar_2r", m2=1.5)``."""
-    try:
-        builder = _BUILDERS[name]
-    except KeyError:
-        raise ValueError(f"unknown model {name!r}; built-in models: {', '.join(names())}") from None
-    return builder(**kwargs)
+def _choices(name: str) -> str:
+    """"models: ..." for an unknown `name`, the closest first, and what example-robot-data would add."""
+    text = f"models: {', '.join(closest_first(name, names()))}"
+    if example_robots_dir() is None:
+        text += f" (pip install example-robot-data brings {', '.join(EXAMPLE_ROBOTS)})"
+    return text
+
+
+def get(name: str, **kwargs) -> Robot:
+    """The model `name`: a built-in one built with `kwargs`, e.g. ``get("planar_2r", m2=1.5)``,
+    or a robot of example-robot-data loaded as :data:`EXAMPLE_ROBOTS` says, `kwargs` being any
+    keyword of :meth:`Robot.from_urdf` that overrides the defaults, e.g.
+    ``get("panda", locked_joints=())`` (9 dof, the fingers free) or ``get("ur5", tip="wrist_2_link")``.
+    Its ``name`` is `name`. An unknown name raises ValueError listing :func:`names`, the closest first."""
+    if name in _BUILDERS:
+        return _BUILDERS[name](**kwargs)
+    path = example_robot_urdf(name)
+    if path is None:
+        raise ValueError(f"unknown model {name!r}; {_choices(name)}")
+    return _load_example(name, path, **kwargs)

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import robodyn as rd
@@ -141,9 +142,9 @@ def test_inspect_builtin_lecture_model():
 
 
 @pytest.mark.parametrize("args, message", [
-    (("inspect", "scara"), "'scara' is neither a built-in model"),
-    (("inspect", "no/such/robot.urdf"), "neither a built-in model"),
-    (("inspect", "puma560", "--lock", "joint1"), "apply to URDF files"),
+    (("inspect", "scara"), "'scara' is neither a model nor a robot file (no such file); models: "),
+    (("inspect", "no/such/robot.urdf"), "is neither a model nor a robot file (no such file)"),
+    (("inspect", "puma560", "--lock", "joint1"), "apply to URDF files and example-robot-data robots, not to built-in"),
     (("inspect", "planar"), "needs lengths, masses"),
 ])
 def test_inspect_errors_exit_2_with_a_message(args, message):
@@ -164,6 +165,138 @@ def test_inspect_unknown_locked_joint_exits_2(arm_urdf):
     result = run("inspect", str(arm_urdf), "--lock", "elbow")
     assert result.returncode == 2
     assert "elbow" in result.stderr and "Traceback" not in result.stderr
+
+
+def listed(err, after):
+    """The comma-separated names after `after` in an error message."""
+    return err.strip().split(after, 1)[1].split(", ")
+
+
+def test_unknown_names_list_the_valid_ones_closest_first(capsys):
+    links = ["panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5", "panda_link6",
+             "panda_link7", "panda_link8", "panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"]
+    assert cli.main(["inspect", "panda", "--tip", "panda_hnd"]) == 2
+    names = listed(capsys.readouterr().err, "--tip: unknown link 'panda_hnd'; links: ")
+    assert names[0] == "panda_hand" and sorted(names) == sorted(links)
+    assert cli.main(["simulate", "panda", "--root", "panda_link_3"]) == 2
+    assert listed(capsys.readouterr().err, "--root: unknown link 'panda_link_3'; links: ")[0] == "panda_link3"
+    assert cli.main(["torques", "ur5", "--lock", "wrist_2_jiont", "--q1", "0"]) == 2
+    names = listed(capsys.readouterr().err, "--lock: unknown joint 'wrist_2_jiont'; joints: ")
+    assert names[0] == "wrist_2_joint" and "shoulder_pan_joint" in names and "world_joint" in names
+
+
+def test_unknown_model_lists_the_models_closest_first(capsys):
+    assert cli.main(["inspect", "ur6"]) == 2
+    names = listed(capsys.readouterr().err, "'ur6' is neither a model nor a robot file (no such file); models: ")
+    assert names[0] in ("ur5", "ur3") and sorted(names) == rd.models.names()
+
+
+def test_unknown_model_without_example_robot_data_says_how_to_get_it(monkeypatch, capsys):
+    monkeypatch.setattr(rd.models, "example_robots_dir", lambda: None)
+    assert cli.main(["inspect", "panda"]) == 2
+    err = capsys.readouterr().err
+    assert "models: " in err and "pip install example-robot-data brings panda, ur3" in err
+    assert sorted(listed(err.split(" (pip")[0], "models: ")) == rd.models.names()
+
+
+def test_robot_files_that_cannot_be_read_say_why(tmp_path, arm_urdf, monkeypatch, capsys):
+    assert cli.main(["inspect", str(tmp_path)]) == 2
+    assert f"'{tmp_path}' is neither a model nor a robot file (a directory)" in capsys.readouterr().err
+    monkeypatch.setattr(cli.os, "access", lambda path, mode: False)  # as an unreadable file (tests run as root)
+    assert cli.main(["inspect", str(arm_urdf)]) == 2
+    assert f"'{arm_urdf}': the file is not readable (permissions)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["inspect", "simulate", "torques", "scale", "optimize"])
+def test_every_command_loads_through_the_one_helper(command, arm_urdf, capsys):
+    """--root, --tip, --lock and --no-friction on every command that loads a robot, handed to
+    load_robot alike; an unknown --tip is refused alike."""
+    calls = []
+
+    def recorded(spec, **options):
+        calls.append((spec, options))
+        raise cli.UsageError("recorded")
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(cli, "load_robot", recorded)
+        assert cli.main([command, "r.urdf", "--root", "a", "--tip", "b", "--lock", "j1,j2", "--no-friction"]) == 2
+        assert cli.main([command, "ur5"]) == 2
+    assert calls == [("r.urdf", dict(root="a", tip="b", locked_joints=["j1", "j2"], friction=False)),
+                     ("ur5", dict(root=None, tip=None, locked_joints=None, friction=True))]
+    capsys.readouterr()
+    assert cli.main([command, str(arm_urdf), "--tip", "tol"]) == 2
+    assert listed(capsys.readouterr().err, "--tip: unknown link 'tol'; links: ") == ["tool", "world", "arm", "slider"]
+
+
+# ---- example-robot-data by name: leaves and friction ----
+def pinocchio_leaves(path):
+    """The links of a URDF that are no link's ancestor, by Pinocchio's frame tree (parentFrame)."""
+    model = pin.buildModelFromUrdf(str(path))
+    bodies = [k for k, f in enumerate(model.frames) if f.type == pin.BODY]
+    ancestors = set()
+    for k in bodies:
+        up = model.frames[k].parentFrame
+        while up != 0:
+            ancestors.add(up)
+            up = model.frames[up].parentFrame
+    return {model.frames[k].name for k in bodies if k not in ancestors}
+
+
+def test_inspect_example_robot_lists_its_leaves_and_its_friction(panda_urdf):
+    result = run("inspect", "panda", "--no-bounds")
+    assert result.returncode == 0, result.stderr
+    out = result.stdout
+    assert out.startswith("panda: 7 dof, total mass ") and "end effector 'panda_hand_tcp'" in out.splitlines()[0]
+    leaves = [line.split() for line in section(out, "leaves of the kinematic tree")]
+    assert {leaf[0] for leaf in leaves} == pinocchio_leaves(panda_urdf) == {"panda_leftfinger", "panda_rightfinger",
+                                                                          "panda_hand_tcp"}
+    assert [leaf[0] for leaf in leaves if leaf[1:] == ["(end", "effector)"]] == ["panda_hand_tcp"]
+    heading = next(line for line in out.splitlines() if line.startswith("joint friction"))
+    assert "the URDF's <dynamics damping friction> tags" in heading
+    assert "--no-friction" in heading and "Robot.from_urdf(..., friction=False)" in heading
+    damping = pin.buildModelFromUrdf(str(panda_urdf)).damping[:7]
+    rows = [line.split() for line in section(out, "joint friction")[1:]]
+    assert [row[0] for row in rows] == [f"panda_joint{i}" for i in range(1, 8)]
+    np.testing.assert_array_equal([float(row[1]) for row in rows], damping)
+    assert all(row[2:] == ["0", "0"] for row in rows)
+
+    quiet = run("inspect", "panda", "--no-bounds", "--no-friction")
+    assert quiet.returncode == 0, quiet.stderr
+    assert "joint friction" not in quiet.stdout and quiet.stdout.startswith("panda: 7 dof")
+
+
+def test_inspect_leaves_of_a_urdf_file_a_chain_and_a_built_in_model(ur5_urdf, capsys):
+    assert cli.main(["inspect", str(ur5_urdf), "--no-bounds"]) == 0
+    out = capsys.readouterr().out
+    assert {line.split()[0] for line in section(out, "leaves of")} == pinocchio_leaves(ur5_urdf)
+    assert "joint friction" not in out  # the UR5's <dynamics> tags are all zero
+    assert cli.main(["inspect", "ur5", "--tip", "wrist_2_link", "--no-bounds"]) == 0
+    assert [line.split() for line in section(capsys.readouterr().out, "leaves of")] == [
+        ["base"], ["wrist_2_link", "(end", "effector)"]]
+    # a built-in model: the frames added on the bodies hang off them
+    assert cli.main(["inspect", "parallelogram", "--no-bounds"]) == 0
+    assert [line.split()[0] for line in section(capsys.readouterr().out, "leaves of")] == [
+        "link3_tip", "link4_tip", "tool"]
+
+
+def test_inspect_says_when_the_end_effector_is_not_a_leaf(capsys):
+    assert cli.main(["inspect", "z1", "--no-bounds"]) == 0
+    lines = section(capsys.readouterr().out, "leaves of")
+    assert [line.strip() for line in lines] == ["gripperMover", "end effector 'gripperStator' is not a leaf"]
+
+
+def test_frame_parents_of_the_body_tree_and_of_the_urdf(ur5_urdf):
+    robot = rd.models.get("ur5")
+    by_urdf = cli.frame_parents(robot, cli.urdf_tree(ur5_urdf))
+    by_bodies = cli.frame_parents(robot)
+    pin_model = pin.buildModelFromUrdf(str(ur5_urdf))
+    for frame, parent in by_urdf.items():  # Pinocchio: link <- its joint's frame <- the parent link
+        pin_frame = pin_model.frames[pin_model.getFrameId(frame, pin.BODY)]
+        assert pin_model.frames[pin_model.frames[pin_frame.parentFrame].parentFrame].name == parent
+    # the body tree knows the moving bodies and what is welded to each, not the order within
+    assert by_bodies["tool0"] == by_bodies["ee_link"] == "wrist_3_link" and by_bodies["shoulder_link"] == "world"
+    assert {f: p for f, p in by_bodies.items() if f in robot.body_names[1:]} == {
+        f: p for f, p in by_urdf.items() if f in robot.body_names[1:]}
 
 
 def test_robodyn_console_script():
@@ -242,3 +375,137 @@ def test_robodyn_bench_console_script_help():
     result = run("--help", command=(str(SCRIPTS / "robodyn_bench"),))
     assert result.returncode == 0, result.stderr
     assert "usage: robodyn_bench" in result.stdout + result.stderr
+
+
+# ---- simulate: --q0, --q-ref, --lock, --root, --tip, --no-friction ----
+def simulated(args, tmp_path):
+    """The CSV of `robodyn simulate ARGS --out ...` as a structured array."""
+    out = tmp_path / "run.csv"
+    assert cli.main(["simulate", *args, "--out", str(out)]) == 0
+    return np.genfromtxt(out, delimiter=",", names=True)
+
+
+def arm_potential(q_swing, q_slide=0.0, slider=True):
+    """V = -m g.p of the swing arm: the arm's CoM at 0.5 m, the slider at 1 + q_slide along the
+    arm, which turns about y: z = -x sin(q_swing)."""
+    x_m = 2.0 * 0.5 + (0.5 * (1.0 + q_slide) if slider else 0.0)
+    return -G0 * x_m * math.sin(q_swing)
+
+
+def test_simulate_by_default_moves_from_an_offset_start_to_home(arm_urdf, tmp_path, capsys):
+    run_ = simulated([str(arm_urdf), "--t-final", "2"], tmp_path)
+    # home (1, 0): swing's 0 is outside [0.5, 1.5]; the start moves swing by 0.2 rad, slide by 0.05 m
+    assert (run_["q_swing"][0], run_["q_slide"][0]) == (1.2, 0.05)
+    assert run_["energy"][0] == pytest.approx(arm_potential(1.2, 0.05), rel=1e-9)
+    assert abs(run_["q_swing"][-1] - 1.0) < 1e-4 and abs(run_["q_slide"][-1]) < 1e-4
+    assert "from q0 = [1.2, 0.05] towards q_ref = [1, 0]" in capsys.readouterr().out
+
+
+def test_simulate_start_offset_stays_within_the_limits():
+    q_ref = np.array([0.0, 1.4, -0.2, 0.29, 2.0])
+    lower, upper = np.array([-1.0, 0.5, -0.2, -0.2, 2.0]), np.array([1.0, 1.5, 0.3, 0.3, 2.0])
+    prismatic = np.array([False, False, True, True, False])
+    np.testing.assert_allclose(cli.start_offset(q_ref, lower, upper, prismatic), [0.2, 1.2, -0.15, 0.24, 2.0],
+                               rtol=1e-15, atol=1e-15)
+
+
+def test_simulate_q0_and_q_ref(arm_urdf, tmp_path, capsys):
+    run_ = simulated([str(arm_urdf), "--t-final", "2", "--q0", "0.7,0.2", "--q-ref", "1.3,-0.1"], tmp_path)
+    assert (run_["q_swing"][0], run_["q_slide"][0]) == (0.7, 0.2)
+    assert run_["energy"][0] == pytest.approx(arm_potential(0.7, 0.2), rel=1e-9)
+    # PD + gravity compensation settles at the reference
+    assert abs(run_["q_swing"][-1] - 1.3) < 1e-4 and abs(run_["q_slide"][-1] + 0.1) < 1e-4
+    assert "from q0 = [0.7, 0.2] towards q_ref = [1.3, -0.1]" in capsys.readouterr().out
+    assert cli.main(["simulate", str(arm_urdf), "--q-ref", "1"]) == 2
+    assert "--q-ref has 1 values, the robot has 2 joints" in capsys.readouterr().err
+
+
+def test_simulate_lock_root_and_tip(arm_urdf, tmp_path):
+    locked = simulated([str(arm_urdf), "--t-final", "0.5", "--lock", "slide", "--q0", "0.9"], tmp_path)
+    assert locked.dtype.names == ("t", "q_swing", "qd_swing", "tau_swing", "energy")
+    assert locked["energy"][0] == pytest.approx(arm_potential(0.9), rel=1e-9)
+    # the chain to the arm leaves the slider out: 2 kg at 0.5 m
+    chain = simulated([str(arm_urdf), "--t-final", "0.5", "--tip", "arm", "--q0", "0.9"], tmp_path)
+    assert chain.dtype.names == ("t", "q_swing", "qd_swing", "tau_swing", "energy")
+    assert chain["energy"][0] == pytest.approx(arm_potential(0.9, slider=False), rel=1e-9)
+    # from the arm on, the slider moves along the arm's x axis, level in the arm's base frame:
+    # no potential energy at the start (at rest), and PD alone brings it to 0
+    root = simulated([str(arm_urdf), "--t-final", "2", "--root", "arm", "--q0", "0.25"], tmp_path)
+    assert root.dtype.names == ("t", "q_slide", "qd_slide", "tau_slide", "energy")
+    assert root["q_slide"][0] == 0.25 and abs(root["energy"][0]) < 1e-15 and abs(root["q_slide"][-1]) < 1e-4
+
+
+def test_simulate_no_friction(tmp_path, robots_dir):
+    """The double pendulum's <dynamics damping="0.05">: without torque its energy falls by the
+    power b qd^2 it dissipates; --no-friction conserves it."""
+    b = pin.buildModelFromUrdf(str(robots_dir / rd.models.EXAMPLE_ROBOTS["double_pendulum"].urdf)).damping
+    np.testing.assert_array_equal(b, [0.05, 0.05])
+    args = ["double_pendulum", "--t-final", "1", "--control", "none", "--q0", "0.8,-0.4"]
+    damped = simulated(args, tmp_path)
+    qd = np.column_stack([damped["qd_joint1"], damped["qd_joint2"]])
+    dissipated = np.trapezoid(qd**2 @ b, damped["t"])
+    assert damped["energy"][0] - damped["energy"][-1] == pytest.approx(dissipated, rel=1e-5)
+    free = simulated(args + ["--no-friction"], tmp_path)
+    drift = abs(free["energy"][-1] - free["energy"][0])  # RK4's, at dt = 1e-3
+    assert drift < 1e-6 * abs(free["energy"][0]) and drift < 1e-4 * dissipated
+
+
+def test_torques_no_friction_drops_the_files_damping(tmp_path, robots_dir):
+    """tau with the file's friction minus tau without it is b qd, b the <dynamics damping>."""
+    b = pin.buildModelFromUrdf(str(robots_dir / rd.models.EXAMPLE_ROBOTS["double_pendulum"].urdf)).damping
+    tables = []
+    for extra in ([], ["--no-friction"]):
+        out = tmp_path / "torques.csv"
+        assert cli.main(["torques", "double_pendulum", "--q1", "1,-1", "--samples", "21", "--out", str(out),
+                         *extra]) == 0
+        tables.append(np.genfromtxt(out, delimiter=",", names=True))
+    with_friction, without = tables
+    for i, joint in enumerate(("joint1", "joint2")):
+        np.testing.assert_allclose(with_friction[f"tau_{joint}"] - without[f"tau_{joint}"],
+                                   b[i] * with_friction[f"qd_{joint}"], rtol=1e-8, atol=1e-9)
+
+
+# ---- MJCF ----
+TWO_LINK_MJCF = """<mujoco model="two_link">
+  <worldbody>
+    <body name="upper">
+      <joint name="shoulder" type="hinge" axis="0 1 0" damping="0.3" frictionloss="0.1"/>
+      <inertial pos="0.25 0 0" mass="1.5" diaginertia="0.01 0.03 0.03"/>
+      <body name="lower" pos="0.5 0 0">
+        <joint name="elbow" type="hinge" axis="0 1 0" damping="0.2"/>
+        <inertial pos="0.2 0 0.05" mass="0.8" diaginertia="0.005 0.01 0.01"/>
+        <site name="tip" pos="0.4 0 0"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def test_inspect_mjcf_file(tmp_path, capsys):
+    import mujoco
+
+    path = tmp_path / "two_link.xml"
+    path.write_text(TWO_LINK_MJCF)
+    m = mujoco.MjModel.from_xml_string(TWO_LINK_MJCF)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    assert cli.main(["inspect", str(path), "--no-bounds"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("two_link: 2 dof, total mass 2.3 kg")
+    np.testing.assert_allclose(printed_matrix(out, "M(q) at home"), M, rtol=1e-5)
+    # the body tree: the site on the lower link is its child
+    assert [line.strip() for line in section(out, "leaves of")] == ["tip", "end effector 'lower' is not a leaf"]
+    heading = next(line for line in out.splitlines() if line.startswith("joint friction"))
+    assert "the MJCF's damping and frictionloss" in heading and "Robot.from_mjcf(..., friction=False)" in heading
+    rows = [line.split() for line in section(out, "joint friction")[1:]]
+    assert [row[0] for row in rows] == ["shoulder", "elbow"]
+    np.testing.assert_array_equal([[float(x) for x in row[1:3]] for row in rows],
+                                  np.column_stack([m.dof_damping, m.dof_frictionloss]))
+    assert cli.main(["inspect", str(path), "--no-bounds", "--no-friction"]) == 0
+    assert "joint friction" not in capsys.readouterr().out
+    assert cli.main(["simulate", str(path), "--tip", "lower"]) == 2
+    assert "--root, --tip and --lock apply to URDF files and example-robot-data robots, not to MJCF files" in (
+        capsys.readouterr().err)

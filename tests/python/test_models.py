@@ -1,10 +1,13 @@
 """Built-in models: the closed forms of MATH.md, an independent planar Lagrangian, the lecture's
 inertial-coupling structures (found by evaluating M at sampled q), the PUMA 560 against the
-Robotics Toolbox's published numbers and an independent DH Newton-Euler, and bad inputs."""
+Robotics Toolbox's published numbers and an independent DH Newton-Euler, the example-robot-data
+robots by name against Pinocchio's models of the same files, and bad inputs."""
 
 import math
+import warnings
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import robodyn as rd
@@ -390,10 +393,12 @@ def test_puma560_equals_the_toolbox_table_by_newton_euler(puma, assert_close):
 
 
 # ---- by name ----
+BUILT_IN = ["articulated_3r", "cartesian", "cartesian_skew", "parallelogram", "planar", "planar_2r", "pr", "puma560"]
+
+
 def test_names_and_get():
-    assert rd.models.names() == sorted(
-        ["articulated_3r", "cartesian", "cartesian_skew", "parallelogram", "planar", "planar_2r", "pr", "puma560"])
-    for name in rd.models.names():
+    assert rd.models.names() == sorted(BUILT_IN + list(rd.models.EXAMPLE_ROBOTS))
+    for name in BUILT_IN:
         if name != "planar":
             robot = rd.models.get(name)
             assert robot.name == name
@@ -403,6 +408,123 @@ def test_names_and_get():
     q = [0.4, -0.2]
     np.testing.assert_allclose(rd.models.get("planar_2r", m2=1.5).mass_matrix(q),
                                rd.models.planar_2r(m2=1.5).mass_matrix(q), rtol=1e-15)
+
+
+# ---- the robots of example-robot-data ----
+def sample_within_limits(robot, rng, count=3):
+    """q inside the joint limits, |q| <= 2 where a joint is unlimited."""
+    lower, upper = np.maximum(robot.limits.lower, -2.0), np.minimum(robot.limits.upper, 2.0)
+    return rng.uniform(lower, upper, (count, robot.dof))
+
+
+class PinocchioLocked:
+    """Pinocchio's model of a whole URDF file evaluated with some joints held at 0: M and g are
+    the rows and columns of the other joints, as locking them at 0 makes them. (Pinocchio's
+    buildReducedModel refuses so100.urdf, whose joint "gripper" moves a link "gripper".)"""
+
+    def __init__(self, path, joint_names):
+        self.model = pin.buildModelFromUrdf(str(path))
+        self.data = self.model.createData()
+        joints = [self.model.joints[self.model.getJointId(name)] for name in joint_names]
+        self.idx_q, self.idx_v = [j.idx_q for j in joints], [j.idx_v for j in joints]
+        self.unbounded = [j.nq == 2 for j in joints]
+
+    def config(self, q):
+        x = pin.neutral(self.model)  # the locked joints at 0 (a continuous one at cos = 1, sin = 0)
+        for k, i in enumerate(self.idx_q):
+            x[i:i + 1 + self.unbounded[k]] = [np.cos(q[k]), np.sin(q[k])] if self.unbounded[k] else [q[k]]
+        return x
+
+    def mass_matrix(self, q):
+        M = pin.crba(self.model, self.data, self.config(q))
+        M = np.triu(M) + np.triu(M, 1).T
+        return M[np.ix_(self.idx_v, self.idx_v)]
+
+    def gravity_torque(self, q):
+        return pin.computeGeneralizedGravity(self.model, self.data, self.config(q))[self.idx_v]
+
+    def frame_placement(self, q, frame):
+        pin.framesForwardKinematics(self.model, self.data, self.config(q))
+        return self.data.oMf[self.model.getFrameId(frame, pin.BODY)].homogeneous.copy()
+
+    def jacobian(self, q, frame):
+        J = pin.computeFrameJacobian(self.model, self.data, self.config(q), self.model.getFrameId(frame, pin.BODY),
+                                     pin.LOCAL_WORLD_ALIGNED)
+        return J[:, self.idx_v]
+
+
+@pytest.mark.parametrize("name", sorted(rd.models.EXAMPLE_ROBOTS))
+def test_example_robot_matches_pinocchio(name, robots_dir, assert_close):
+    """The table's file with its locked joints, against Pinocchio's model of the whole file with
+    those joints at 0: the same coordinates, M(q), g(q), and the placement and Jacobian of the
+    table's end effector."""
+    entry = rd.models.EXAMPLE_ROBOTS[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rd.ModelWarning)  # the table's files load without a warning
+        robot = rd.models.get(name)
+    assert robot.name == name and robot.end_effector == entry.end_effector
+    pin_robot = PinocchioLocked(robots_dir / entry.urdf, robot.joint_names)
+    moving = {pin_robot.model.names[j] for j in range(1, pin_robot.model.njoints)}
+    assert moving - set(robot.joint_names) == set(entry.locked_joints)
+    for q in sample_within_limits(robot, np.random.default_rng(17)):
+        assert_close(f"{name} M", robot.mass_matrix(q), pin_robot.mass_matrix(q), 1e-9)
+        assert_close(f"{name} g", robot.gravity_torque(q), pin_robot.gravity_torque(q), 1e-9)
+        assert_close(f"{name} end effector placement", robot.frame_placement(q),
+                     pin_robot.frame_placement(q, entry.end_effector), 1e-9)
+        assert_close(f"{name} end effector Jacobian", robot.jacobian(q), pin_robot.jacobian(q, entry.end_effector),
+                     1e-9)
+
+
+def test_example_robot_defaults_give_way_to_keywords(robots_dir, panda_urdf, ur5_urdf, oracle, assert_close):
+    """locked_joints=() and mimic=False free the Panda's two fingers (9 dof); tip cuts the UR5 at
+    wrist_2_link and makes it the end effector; root starts it at shoulder_link; friction=False
+    drops the <dynamics> friction."""
+    rng = np.random.default_rng(18)
+    panda = rd.models.get("panda", locked_joints=(), mimic=False)
+    full = oracle.from_xml(panda_urdf.read_text(), panda)
+    assert panda.dof == 9 and panda.end_effector == "panda_hand_tcp"
+    for q in sample_within_limits(panda, rng):
+        assert_close("panda, fingers free, M", panda.mass_matrix(q), full.mass_matrix(q), 1e-9)
+    ur5 = rd.models.get("ur5", tip="wrist_2_link")
+    assert ur5.dof == 5 and ur5.end_effector == "wrist_2_link"
+    cut = oracle.from_xml(ur5_urdf.read_text(), ur5, ["wrist_3_joint"])
+    for q in sample_within_limits(ur5, rng):
+        assert_close("ur5 to wrist_2_link placement", ur5.frame_placement(q), cut.frame_placement(q, "wrist_2_link"),
+                     1e-9)
+        assert_close("ur5 to wrist_2_link Jacobian", ur5.jacobian(q), cut.jacobian(q, "wrist_2_link"), 1e-9)
+    assert rd.models.get("ur5", root="shoulder_link").joint_names[0] == "shoulder_lift_joint"
+    xarm = rd.models.get("xarm7")
+    np.testing.assert_array_equal(xarm.friction.viscous, oracle.from_xml(
+        (robots_dir / rd.models.EXAMPLE_ROBOTS["xarm7"].urdf).read_text(), xarm).model.damping)
+    assert not rd.models.get("xarm7", friction=False).friction.viscous.any()
+
+
+def test_unknown_model_lists_every_name_closest_first():
+    with pytest.raises(ValueError) as error:
+        rd.models.get("pandas")
+    message = str(error.value)
+    assert message.startswith("unknown model 'pandas'; models: panda, ")
+    listed = message.split("models: ")[1].split(", ")
+    assert sorted(listed) == rd.models.names() and "pip install" not in message
+
+
+def test_without_example_robot_data_only_the_built_in_models(monkeypatch):
+    monkeypatch.setattr(rd.models, "example_robots_dir", lambda: None)
+    assert rd.models.names() == sorted(BUILT_IN)
+    with pytest.raises(ValueError) as error:
+        rd.models.get("ur5")
+    message = str(error.value)
+    listed = message.split("models: ")[1].split(" (")[0].split(", ")
+    assert sorted(listed) == sorted(BUILT_IN)
+    assert f"(pip install example-robot-data brings {', '.join(rd.models.EXAMPLE_ROBOTS)})" in message
+
+
+def test_closest_first_orders_by_likeness_then_keeps_the_rest():
+    from robodyn._names import closest_first
+    choices = ["shoulder", "elbow", "wrist_1", "wrist_2", "wrist_3", "tool0"]
+    assert closest_first("wrist2", choices)[:1] == ["wrist_2"]
+    assert sorted(closest_first("wrist2", choices)) == sorted(choices)
+    assert closest_first("xyz", choices) == choices
 
 
 # ---- bad inputs ----
