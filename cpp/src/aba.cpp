@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "algorithms.hpp"
+#include "format.hpp"
 #include "joint.hpp"
 #include "robodyn/crba.hpp"
 #include "robodyn/friction.hpp"
@@ -37,8 +38,8 @@ void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const 
     U.noalias() = data.IA[i] * s;
     data.D[i] = s.dot(U) + (model.has_motors() ? model.B_m(i, i) : 0.0);  // armature
     if (!(data.D[i] > 0.0))
-      throw std::domain_error("articulated inertia of joint '" + model.joint_names[i] +
-                              "' is not positive (a massless subtree?)");
+      throw std::domain_error("articulated inertia of joint '" + model.joint_names[i] + "' is not positive at q = " +
+                              detail::fmt_vector(q) + " (a massless subtree?)");
     data.u[i] = tau[i] - s.dot(data.pA[i]) - (tau_f ? (*tau_f)[i] : 0.0);
     const int p = model.parent[i];
     if (p < 0) continue;
@@ -80,26 +81,31 @@ const VectorXd& forward_dynamics(const Model& model, Data& data, const ConstVect
   data.qdd = tau - data.nle;
   if (model.has_friction()) data.qdd -= friction_torque(model, data, qd);
   if (model.is_tree()) {
-    detail::factor_tree(model, data);
+    detail::factor_tree(model, data, q);
     detail::solve_tree(model, data, data.qdd);
     return data.qdd;
   }
   data.llt.compute(data.M);
   if (data.llt.info() != Eigen::Success)
-    throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+    throw detail::not_positive_definite(q);
   data.llt.solveInPlace(data.qdd);
   return data.qdd;
 }
 
 namespace detail {
 
-void factor_tree(const Model& model, Data& data) {
+std::domain_error not_positive_definite(const ConstVectorRef& q) {
+  return std::domain_error("the inertia matrix M(q) is not positive definite at q = " + fmt_vector(q) +
+                           " (a massless subtree?)");
+}
+
+void factor_tree(const Model& model, Data& data, const ConstVectorRef& q) {
   MatrixXd& U = data.M_ldl;  // the upper triangle: U(i, k) for i an ancestor of k
   U = data.M;
   const int c = chain_prefix(model);
   for (int k = model.nbodies() - 1; k >= 0; --k) {
     if (!(U(k, k) > 0.0))
-      throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+      throw not_positive_definite(q);
     for (int i = model.parent[k]; i >= 0; i = model.parent[i]) {
       // the ancestors j of i (and i itself) lose a times their entry in column k
       const double a = U(i, k) / U(k, k);

@@ -2,7 +2,10 @@
 // bodies already placed, and the tree-sparse factorization of M.
 #pragma once
 
+#include <stdexcept>
+
 #include "robodyn/data.hpp"
+#include "robodyn/kinematics.hpp"
 #include "robodyn/model.hpp"
 
 namespace robodyn::detail {
@@ -24,8 +27,11 @@ void nonlinear_effects_placed(const Model& model, Data& data, const ConstVectorR
 /// M = L^T D L on a tree (model.is_tree()): L unit lower triangular with L_ki != 0 only where i
 /// is an ancestor of k, so no fill-in (RBDA §6.5, LTDL). data.M_ldl holds L^T in its strict upper
 /// triangle (column k: L_ki for the ancestors i of k) and D on the diagonal. Throws
-/// std::domain_error unless M is positive definite.
-void factor_tree(const Model& model, Data& data);
+/// std::domain_error naming q unless M = M(q) is positive definite.
+void factor_tree(const Model& model, Data& data, const ConstVectorRef& q);
+
+/// The std::domain_error of a mass matrix that is not positive definite at q, naming q.
+std::domain_error not_positive_definite(const ConstVectorRef& q);
 
 /// The number c of leading bodies 0..c-1 that form a serial chain from the base (parent[i] =
 /// i - 1): their ancestors are contiguous, so the factor's columns are dense there.

@@ -122,7 +122,7 @@ void rigid_derivatives(const Model& model, Data& data, const ConstVectorRef& q, 
 void factor_mass_matrix(const Model& model, Data& data, const ConstVectorRef& q) {
   data.llt.compute(crba(model, data, q));
   if (data.llt.info() != Eigen::Success)
-    throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+    throw detail::not_positive_definite(q);
 }
 
 }  // namespace

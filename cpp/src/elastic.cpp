@@ -93,22 +93,37 @@ ElasticJoints::ElasticJoints(const VectorXd& stiffness, const VectorXd& damping)
 }
 
 Model reduced_elastic_model(const Model& rigid, const VectorXd& B) {
-  if (rigid.has_coordinate_map())
-    throw ModelError("reduced_elastic_model: the model already has a coordinate map; start from a plain tree");
-  const int N = rigid.dof();
+  const int N = rigid.dof(), n = rigid.tree_dof();
   if (B.size() != N)
     throw ModelError("motor inertia: give one per joint (" + std::to_string(N) + "), got " + std::to_string(B.size()));
   Model out = detail::copy_tree(rigid, [](Model&, int) {});
-  // motor i after the links: spin inertia B_i about joint i's axis at q = 0, on the base
+  // motor j after the links: spin inertia B_j about the axis of the joint q_j drives at q = 0, on the base
   Data home(rigid);
   forward_kinematics(rigid, home, VectorXd::Zero(N));
-  for (int i = 0; i < N; ++i) {
-    if (!std::isfinite(B[i]) || !(B[i] > 0.0))
-      throw ModelError("motor inertia of joint '" + rigid.joint_names[i] + "' must be finite and positive, got " +
-                       fmt(B[i]));
-    const BodyInertia spin{0.0, Vector3d::Zero(), Vector3d(B[i] / 2.0, B[i] / 2.0, B[i]).asDiagonal()};
-    out.add_body(rigid.body_names[i] + "_rotor", rigid.frames[0].name, rigid.joint_names[i] + "_motor",
-                 JointType::Revolute, Vector3d::UnitZ(), Placement{home.oR[i], home.op[i]}, spin, rigid.limits[i]);
+  for (int j = 0; j < N; ++j) {
+    if (!std::isfinite(B[j]) || !(B[j] > 0.0))
+      throw ModelError("motor inertia of joint '" + rigid.coordinate_names[j] + "' must be finite and positive, got " +
+                       fmt(B[j]));
+    const int i = detail::driven_body(rigid, j);
+    const BodyInertia spin{0.0, Vector3d::Zero(), Vector3d(B[j] / 2.0, B[j] / 2.0, B[j]).asDiagonal()};
+    out.add_body(rigid.body_names[i] + "_rotor", rigid.frames[0].name, rigid.coordinate_names[j] + "_motor",
+                 JointType::Revolute, Vector3d::UnitZ(), Placement{home.oR[i], home.op[i]}, spin,
+                 rigid.coordinate_limits[j]);
+  }
+  // a mapped rigid robot: its links keep q_tree = T q + q0, the motors their own coordinates
+  if (rigid.has_coordinate_map()) {
+    MatrixXd T = MatrixXd::Zero(n + N, 2 * N);
+    T.topLeftCorner(n, N) = rigid.T;
+    T.bottomRightCorner(N, N).setIdentity();
+    VectorXd q0 = VectorXd::Zero(n + N);
+    q0.head(n) = rigid.q0;
+    std::vector<std::string> names = rigid.coordinate_names;
+    std::vector<JointLimits> limits = rigid.coordinate_limits;
+    for (int j = 0; j < N; ++j) {
+      names.push_back(out.joint_names[n + j]);
+      limits.push_back(rigid.coordinate_limits[j]);
+    }
+    out.set_coordinate_map(T, q0, names, limits);
   }
   detail::copy_end_effector_and_friction(rigid, out);
   return out;

@@ -17,6 +17,14 @@ inline std::string fmt(double x) {
   return s.str();
 }
 
+/// A vector as [x0, x1, ...], each at full precision.
+template <typename Vector>
+std::string fmt_vector(const Vector& v) {
+  std::string out = "[";
+  for (Eigen::Index k = 0; k < v.size(); ++k) out += (k ? ", " : "") + fmt(v[k]);
+  return out + "]";
+}
+
 /// The edit (Levenshtein) distance between a and b, ignoring case.
 inline std::size_t edit_distance(const std::string& a, const std::string& b) {
   const auto lower = [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); };

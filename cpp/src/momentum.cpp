@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "algorithms.hpp"
 #include "joint.hpp"
 #include "robodyn/crba.hpp"
 #include "robodyn/friction.hpp"
@@ -57,7 +58,7 @@ const VectorXd& momentum_dynamics(const Model& model, Data& data, const ConstVec
   crba(model, data, q);
   data.llt.compute(data.M);
   if (data.llt.info() != Eigen::Success)
-    throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+    throw detail::not_positive_definite(q);
   auto qd = data.x_momentum.head(N);
   auto pd = data.x_momentum.tail(N);
   qd = p;

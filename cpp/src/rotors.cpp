@@ -28,34 +28,43 @@ BodyInertia rotor_body(const std::string& name, const Rotor& rotor) {
 }  // namespace
 
 Model with_rotor_bodies(const Model& rigid, const std::vector<Rotor>& rotors, RotorCoordinates mode) {
-  if (rigid.has_coordinate_map())
-    throw ModelError("with_rotor_bodies: the model already has a coordinate map; add rotor bodies to a plain tree");
-  const int N = rigid.dof();
+  const int N = rigid.dof(), n = rigid.tree_dof();
   if (static_cast<int>(rotors.size()) != N)
-    throw ModelError("with_rotor_bodies: give one rotor per joint (" + std::to_string(N) + "), got " +
+    throw ModelError("with_rotor_bodies: give one rotor per coordinate (" + std::to_string(N) + "), got " +
                      std::to_string(rotors.size()));
   const bool free = mode == RotorCoordinates::Free;
-  MatrixXd T = MatrixXd::Zero(2 * N, free ? 2 * N : N);
+  MatrixXd T = MatrixXd::Zero(n + N, free ? 2 * N : N);
+  VectorXd q0 = VectorXd::Zero(n + N);
 
-  // rotor i just before body i, carried by the same frame, at joint i's frame: q_rotor = n_r (q_i or theta_i)
+  // rotor j just before the body that q_j drives, carried by the same frame, at that joint's frame:
+  // q_rotor = n_r (q_j or theta_j)
   Model out = detail::copy_tree(rigid, [&](Model& model, int i) {
-    const std::string name = rigid.body_names[i] + "_rotor";
-    const int r = model.add_body(name, detail::parent_frame(rigid, i), rigid.joint_names[i] + "_rotor",
-                                 JointType::Revolute, Vector3d::UnitZ(), detail::joint_frame(rigid, i),
-                                 rotor_body(name, rotors[i]));
-    T(r, free ? N + i : i) = rotors[i].gear_ratio;
+    for (int j = 0; j < N; ++j) {
+      if (detail::driven_body(rigid, j) != i) continue;
+      const std::string name = rigid.body_names[i] + "_rotor";
+      const int r = model.add_body(name, detail::parent_frame(rigid, i), rigid.coordinate_names[j] + "_rotor",
+                                   JointType::Revolute, Vector3d::UnitZ(), detail::joint_frame(rigid, i),
+                                   rotor_body(name, rotors[j]));
+      T(r, free ? N + j : j) = rotors[j].gear_ratio;
+    }
   });
-  // body i keeps coordinate q_i
-  for (int i = 0; i < N; ++i) T(out.frames[out.frame_id(rigid.body_names[i])].body, i) = 1.0;
+  // the tree's bodies keep the rigid map q_tree = T q + q0
+  const MatrixXd T_rigid = detail::map_matrix(rigid);
+  const VectorXd q0_rigid = detail::map_offset(rigid);
+  for (int i = 0; i < n; ++i) {
+    const int body = out.frames[out.frame_id(rigid.body_names[i])].body;
+    T.row(body).head(N) = T_rigid.row(i);
+    q0[body] = q0_rigid[i];
+  }
 
   std::vector<std::string> names = rigid.coordinate_names;
   std::vector<JointLimits> limits = rigid.coordinate_limits;
   if (free)
-    for (int i = 0; i < N; ++i) {
-      names.push_back(rigid.joint_names[i] + "_motor");
-      limits.push_back(rigid.limits[i]);
+    for (int j = 0; j < N; ++j) {
+      names.push_back(rigid.coordinate_names[j] + "_motor");
+      limits.push_back(rigid.coordinate_limits[j]);
     }
-  out.set_coordinate_map(T, VectorXd::Zero(2 * N), names, limits);
+  out.set_coordinate_map(T, q0, names, limits);
   detail::copy_end_effector_and_friction(rigid, out);
   return out;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "algorithms.hpp"
 #include "joint.hpp"
 #include "robodyn/crba.hpp"
 #include "robodyn/friction.hpp"
@@ -25,8 +26,9 @@ bool at_rest(const Model& model, int i, double v, double threshold) {
 bool slipping(Stick s) { return s == Stick::SlipPositive || s == Stick::SlipNegative; }
 
 // qdd with the stuck coordinates held (qdd_i = 0) and the slipping ones against their friction
-// level: M_held qdd = b - f; then f_hold = b - M qdd, on the stuck the friction that holds them.
-void solve_held(Data& data) {
+// level: M_held qdd = b - f; then f_hold = b - M qdd, on the stuck the friction that holds them
+// (q names the configuration when M(q) is not positive definite).
+void solve_held(Data& data, const ConstVectorRef& q) {
   const Eigen::Index N = data.qdd.size();
   data.M_held = data.M;
   data.qdd = data.tau_net;
@@ -42,7 +44,7 @@ void solve_held(Data& data) {
   }
   data.llt.compute(data.M_held);
   if (data.llt.info() != Eigen::Success)
-    throw std::domain_error("the inertia matrix M(q) is not positive definite (a massless subtree?)");
+    throw detail::not_positive_definite(q);
   data.llt.solveInPlace(data.qdd);
   data.f_hold.noalias() = data.M * data.qdd;
   data.f_hold = data.tau_net - data.f_hold;
@@ -81,7 +83,7 @@ const VectorXd& forward_dynamics_stiction(const Model& model, Data& data, const 
   // each step removes one coordinate from the stuck set or adds one back; the QP is strictly
   // convex, so the iteration ends after a few steps (the cap guards against round-off cycling)
   for (int step = 0; step < 10 * (N + 1); ++step) {
-    solve_held(data);
+    solve_held(data, q);
     // the stuck coordinate whose holding friction first leaves its levels, going from f to f_hold
     double alpha = 1.0;
     int blocking = -1;

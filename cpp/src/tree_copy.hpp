@@ -62,6 +62,23 @@ Model copy_tree(const Model& model, BeforeBody&& before_body) {
   return out;
 }
 
+/// The tree body that coordinate j of `model` drives: body j without a coordinate map, else the
+/// first body whose joint moves with q_j (a mimic map's master).
+inline int driven_body(const Model& model, int j) {
+  if (!model.has_coordinate_map()) return j;
+  int k = 0;
+  while (model.T(k, j) == 0.0) ++k;  // T has full column rank: column j is not zero
+  return k;
+}
+
+/// q_tree = T q + q0 of `model`: its coordinate map, the identity without one.
+inline MatrixXd map_matrix(const Model& model) {
+  return model.has_coordinate_map() ? model.T : MatrixXd::Identity(model.tree_dof(), model.dof());
+}
+inline VectorXd map_offset(const Model& model) {
+  return model.has_coordinate_map() ? model.q0 : VectorXd::Zero(model.tree_dof());
+}
+
 /// Gives `out` the end effector of `model` (by name) and its friction on the first coordinates.
 inline void copy_end_effector_and_friction(const Model& model, Model& out) {
   out.end_effector = out.frame_id(model.frames[model.end_effector].name);

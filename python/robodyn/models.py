@@ -15,7 +15,6 @@ from typing import Optional
 
 import numpy as np
 
-from . import _core
 from ._names import closest_first
 from .robot import Robot
 
@@ -265,10 +264,7 @@ def parallelogram(l1=0.5, l2=0.3, l5=0.5, m=(2.0, 1.0, 1.0, 1.5), lc=None, I=Non
     robot.add_frame("link4_tip", "link4", origin=_translation(-l2))
     robot.add_frame("tool", "link4", origin=_translation(l5))
     robot.end_effector = "tool"
-    free = _core.JointLimits(-math.inf, math.inf, math.inf, math.inf)
-    T = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, -1.0], [-1.0, 1.0]])
-    robot._model.set_coordinate_map(T, np.zeros(4), ["q1", "q2"], [free, free])
-    robot._data = None
+    robot.set_coordinate_map([[1.0, 0.0], [0.0, 1.0], [1.0, -1.0], [-1.0, 1.0]], names=["q1", "q2"])
     robot.name = "parallelogram"
     return robot
 

@@ -438,6 +438,10 @@ DEFECTS = {f.__name__[len("defect_"):]: f for f in [
     defect_missing_link]}
 
 
+# an unphysical inertia loads as written with a ModelWarning naming the link; strict=True refuses it
+LOADED_WITH_A_WARNING = {"indefinite_inertia"}
+
+
 @pytest.mark.parametrize("defect", sorted(DEFECTS))
 @given(data=st.data())
 @fuzz(20)
@@ -445,14 +449,19 @@ def test_a_defect_is_refused_naming_the_element(defect, data):
     d = data.draw(descriptions(max_links=5, rich=True))
     culprit = DEFECTS[defect](d, data.draw)
     assert culprit is not None
+    named = rf"(?<![\w]){re.escape(culprit)}(?![\w])"
+    strict = defect in LOADED_WITH_A_WARNING
+    if strict:
+        with pytest.warns(rd.ModelWarning, match=named):
+            rd.Robot.from_urdf(d.xml())
     with pytest.raises(ValueError) as error:
-        rd.Robot.from_urdf(d.xml())
-    assert re.search(rf"(?<![\w]){re.escape(culprit)}(?![\w])", str(error.value)), (culprit, str(error.value))
+        rd.Robot.from_urdf(d.xml(), strict=strict)
+    assert re.search(named, str(error.value)), (culprit, str(error.value))
 
 
 def test_the_root_link_inertia_is_checked_too():
-    """The root link is the fixed base (its inertia does not enter the dynamics), but an
-    unphysical <inertial> there is still a malformed file."""
+    """The root link is the fixed base (its inertia does not enter the dynamics), but a
+    negative mass there is still a malformed file."""
     d = Description([Link("base", "-1", inertia=dict(RICH_INERTIA)), Link("arm", "1", inertia=dict(RICH_INERTIA))],
                     [Joint("j", "continuous", "base", "arm")])
     with pytest.raises(ValueError, match=r"'base'.*mass"):
@@ -621,12 +630,17 @@ def test_the_corpus_is_there():
 @pytest.mark.parametrize("path", CORPUS_FILES, ids=[p.stem for p in CORPUS_FILES])
 def test_corpus(path):
     xml = path.read_text(encoding="utf-8")
-    expect = re.match(r"\s*<!-- expect: (accept|refuse)(.*?)-->", xml)
+    expect = re.match(r"\s*<!-- expect: (accept|warn|refuse)(.*?)-->", xml)
     assert expect, f"{path.name} has no '<!-- expect: ... -->' comment"
     if expect.group(1) == "accept":
         check_physical(rd.Robot.from_urdf(path))
         return
+    if expect.group(1) == "warn":  # loads as written with a ModelWarning; strict=True refuses it
+        with pytest.warns(rd.ModelWarning) as caught:
+            check_physical(rd.Robot.from_urdf(path))
+        for word in expect.group(2).split():
+            assert any(word in str(w.message) for w in caught), (word, [str(w.message) for w in caught])
     with pytest.raises(ValueError) as error:
-        rd.Robot.from_urdf(path)
+        rd.Robot.from_urdf(path, strict=expect.group(1) == "warn")
     for word in expect.group(2).split():
         assert word in str(error.value), (word, str(error.value))

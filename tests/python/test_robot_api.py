@@ -39,7 +39,8 @@ def small_robot():
 
 @pytest.fixture(scope="module", params=["small", "panda"])
 def robot(request, panda_urdf):
-    return small_robot() if request.param == "small" else rd.Robot.from_urdf(panda_urdf)
+    # the Panda's fingers independent (mimic=False): a plain tree, which ABA needs
+    return small_robot() if request.param == "small" else rd.Robot.from_urdf(panda_urdf, mimic=False)
 
 
 def samples(robot, T, seed=0):

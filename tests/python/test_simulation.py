@@ -335,9 +335,9 @@ def test_cli_simulate_urdf_regulates_to_the_mid_range(tmp_path):
     urdf = tmp_path / "pendulum.urdf"
     urdf.write_text(URDF_PENDULUM)
     out = tmp_path / "run.csv"
-    assert cli.main(["simulate", str(urdf), "--method", "rk45", "--out", str(out)]) == 0
+    assert cli.main(["simulate", str(urdf), "--method", "rk45", "--q0", "1.25", "--out", str(out)]) == 0
     table = np.genfromtxt(out, delimiter=",", names=True)
-    # 0 lies outside [0.5, 2]: the reference is the mid-range 1.25, reached from the start q0 = 1.25 at rest
+    # 0 lies outside [0.5, 2]: the reference is the mid-range 1.25, held from the start q0 = 1.25 at rest
     assert np.abs(table["q_swing"] - 1.25).max() < 1e-9
     assert cli.main(["simulate", str(urdf), "--q0", "0.6", "--t-final", "3", "--out", str(out)]) == 0
     assert abs(np.genfromtxt(out, delimiter=",", names=True)["q_swing"][-1] - 1.25) < 1e-3

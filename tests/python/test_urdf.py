@@ -277,8 +277,6 @@ BAD_URDFS = {
     "floating joint": (arm("floating"), naming("shoulder", "floating")),
     "planar joint": (arm("planar"), naming("shoulder", "planar")),
     "negative mass": (arm(mass="-1"), naming("forearm", "mass")),
-    "indefinite inertia": (arm(inertia=("-0.1", "0.1", "0.1", "0", "0", "0")), naming("forearm", "inertia")),
-    "triangle inequality": (arm(inertia=("0.1", "0.1", "0.3", "0", "0", "0")), naming("forearm", "triangle")),
     "zero axis": (arm(axis="0 0 0"), naming("shoulder", "axis")),
     "lower above upper": (arm(limits=limit(lower="1", upper="-1")), naming("shoulder", "limits")),
     "link with two parents": (TWO_PARENTS, naming("b", "j2", "j3", "parent")),
@@ -290,6 +288,22 @@ def test_bad_urdf(name):
     xml, message = BAD_URDFS[name]
     with pytest.raises(ValueError, match=message):
         rd.Robot.from_urdf(xml)
+
+
+# bodies that load as written with a ModelWarning, and that strict=True refuses
+UNPHYSICAL_URDFS = {
+    "indefinite inertia": (arm(inertia=("-0.1", "0.1", "0.1", "0", "0", "0")), naming("forearm", "inertia")),
+    "triangle inequality": (arm(inertia=("0.1", "0.1", "0.3", "0", "0", "0")), naming("forearm", "triangle")),
+}
+
+
+@pytest.mark.parametrize("name", UNPHYSICAL_URDFS)
+def test_unphysical_urdf(name):
+    xml, message = UNPHYSICAL_URDFS[name]
+    with pytest.warns(rd.ModelWarning, match=message):
+        rd.Robot.from_urdf(xml)
+    with pytest.raises(ValueError, match=message):
+        rd.Robot.from_urdf(xml, strict=True)
 
 
 def test_non_symmetric_inertia():
