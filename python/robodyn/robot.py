@@ -234,6 +234,21 @@ class Robot:
         return ClosedChainRobot(robot, loops, actuated)
 
     @classmethod
+    def from_mjcf(cls, path_or_xml: str | os.PathLike, gravity: Optional[Sequence[float]] = None,
+                  friction: bool = True, strict: bool = False) -> Robot:
+        """Loads an MJCF file, or MJCF text (a str starting with "<"), through MuJoCo's compiler
+        (the `mujoco` package: pip install "robodyn[mujoco]"); robodyn.mjcf says how it maps.
+
+        q is MuJoCo's qpos (hinge and slide joints; ball and free joints are refused). gravity:
+        None takes the model's. With `friction`, damping becomes viscous and frictionloss
+        Coulomb friction. Armature becomes the motors' B_m, motor actuators give gear ratios and
+        effort limits. What robodyn does not model (other actuators, springs, tendons, ...) gives
+        a robodyn.ModelWarning each; `strict=True` refuses it with a ValueError instead.
+        """
+        from .mjcf import load
+        return load(path_or_xml, gravity=gravity, friction=friction, strict=strict)
+
+    @classmethod
     def from_dh(cls, rows: Sequence[dict], convention: str = "standard",
                 gravity: Sequence[float] = (0.0, 0.0, -9.81)) -> Robot:
         """A serial chain from Denavit-Hartenberg rows (dicts).
