@@ -305,6 +305,68 @@ void urdf_from_file() {
   std::remove(path.c_str());
 }
 
+// A URDF whose trunk (moments 0, 0, 3e-6) is physical only with the plate welded to it, a bad
+// hand on a joint and a bad antenna welded to the base; the finger b mimics a.
+std::string cad_urdf() {
+  const auto inertial = [](const std::string& m, const std::string& xx, const std::string& yy, const std::string& zz) {
+    return "<inertial><mass value=\"" + m + "\"/><inertia ixx=\"" + xx + "\" iyy=\"" + yy + "\" izz=\"" + zz +
+           "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+  };
+  return R"(<robot name="cad"><link name="base"/>)"
+         "<link name=\"antenna\">" + inertial("1e-9", "1e-8", "1e-8", "-1e-8") + "</link>"
+         "<link name=\"trunk\">" + inertial("2", "0", "0", "3e-6") + "</link>"
+         "<link name=\"plate\">" + inertial("1", "0.01", "0.01", "0.01") + "</link>"
+         "<link name=\"hand\">" + inertial("1", "0.1", "0.1", "0.3") + "</link>"
+         "<link name=\"a\">" + inertial("0.1", "1e-4", "1e-4", "1e-4") + "</link>"
+         "<link name=\"b\">" + inertial("0.1", "1e-4", "1e-4", "1e-4") + "</link>"
+         R"(<joint name="antenna_mount" type="fixed"><parent link="base"/><child link="antenna"/></joint>
+            <joint name="yaw" type="continuous"><parent link="base"/><child link="trunk"/><axis xyz="0 0 1"/></joint>
+            <joint name="plate_mount" type="fixed"><parent link="trunk"/><child link="plate"/><origin xyz="0 0 0.1"/></joint>
+            <joint name="wrist" type="continuous"><parent link="trunk"/><child link="hand"/><origin xyz="0.3 0 0"/><axis xyz="0 1 0"/></joint>
+            <joint name="a" type="prismatic"><parent link="hand"/><child link="a"/><axis xyz="1 0 0"/><limit lower="0" upper="0.1" effort="1" velocity="1"/><dynamics damping="0.5" friction="0.2"/></joint>
+            <joint name="b" type="prismatic"><parent link="hand"/><child link="b"/><axis xyz="-1 0 0"/><limit lower="0" upper="0.1" effort="1" velocity="1"/><dynamics damping="0.3" friction="0.1"/><mimic joint="a" multiplier="-2" offset="0.05"/></joint>
+          </robot>)";
+}
+
+// Unphysical bodies load as written and are reported once per merged body; strict refuses them.
+void urdf_load_warnings() {
+  std::vector<urdf::LoadWarning> warnings;
+  const Model model = urdf::load_string(cad_urdf(), {}, &warnings);
+  CHECK(warnings.size() == 2);  // the trunk with its plate is physical
+  if (warnings.size() != 2) return;
+  const urdf::LoadWarning& base = warnings[0].on_base ? warnings[0] : warnings[1];
+  const urdf::LoadWarning& hand = warnings[0].on_base ? warnings[1] : warnings[0];
+  CHECK(base.on_base && base.name == "base" && base.links == std::vector<std::string>({"base", "antenna"}));
+  CHECK(base.message.find("cannot affect the dynamics") != std::string::npos);
+  CHECK(!hand.on_base && hand.name == "hand" && hand.kind == urdf::LoadWarning::Kind::Inertia);
+  CHECK_NEAR(hand.size, 0.1, 1e-12);  // 0.3 - 0.1 - 0.1
+  CHECK(hand.message.find("triangle") != std::string::npos);
+  urdf::Options strict;
+  strict.strict = true;
+  CHECK_THROWS(urdf::load_string(cad_urdf(), strict), ModelError, "antenna");
+  CHECK(model.body_names.size() == 4);
+}
+
+// <mimic>: b = -2 a + 0.05 through the coordinate map, its friction on a's coordinate.
+void urdf_mimic_map() {
+  const Model model = urdf::load_string(cad_urdf());
+  CHECK(model.dof() == 3 && model.tree_dof() == 4);
+  CHECK(model.coordinate_names == std::vector<std::string>({"yaw", "wrist", "a"}));
+  MatrixXd T = MatrixXd::Zero(4, 3);
+  T(0, 0) = T(1, 1) = T(2, 2) = 1.0;
+  T(3, 2) = -2.0;
+  CHECK_NEAR(model.T, T, 0.0);
+  CHECK_NEAR(model.q0, Eigen::Vector4d(0.0, 0.0, 0.0, 0.05), 0.0);
+  CHECK_NEAR(model.friction[2].viscous, 0.5 + 4.0 * 0.3, 1e-15);
+  CHECK_NEAR(model.friction[2].coulomb_pos, 0.2 + 2.0 * 0.1, 1e-15);
+  urdf::Options independent;
+  independent.mimic = false;
+  CHECK(urdf::load_string(cad_urdf(), independent).dof() == 4);
+  CHECK_THROWS(urdf::load_string(replace(cad_urdf(), R"(<mimic joint="a")", R"(<mimic joint="b")")), ModelError,
+               "cycle");
+  CHECK(model.frames[model.end_effector].name == "a");  // no tool name: the first of the deepest leaves
+}
+
 }  // namespace
 
 int main() {
@@ -314,5 +376,7 @@ int main() {
   urdf_chain_extraction();
   urdf_locked_joints();
   urdf_from_file();
+  urdf_load_warnings();
+  urdf_mimic_map();
   return exit_code();
 }
