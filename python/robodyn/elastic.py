@@ -61,8 +61,9 @@ def with_rotor_bodies(robot: Robot, rotor_inertia: Any, gear_ratio: Any, rotor_m
                       rotor_transverse_inertia: Any = None) -> Robot:
     """A new Robot whose motor rotors are bodies: the exact rotor kinetic energy.
 
-    Rotor i is carried by the parent of body i (link i-1 or the base), centred at joint i's
-    frame on its axis, and turns n_r,i q_i about that axis: spin inertia ``rotor_inertia`` I_m,i
+    Rotor i is carried by the parent of the body that q_i drives (body i, or on a robot with a
+    coordinate map the master joint of q_i; link i-1 or the base), centred at that joint's frame on
+    its axis, and turns n_r,i q_i about that axis: spin inertia ``rotor_inertia`` I_m,i
     (before the gear), ``gear_ratio`` n_r,i (non-zero), ``rotor_mass`` and
     ``rotor_transverse_inertia`` about a diameter (default I_m / 2, a thin disc; at least I_m / 2).
     Each is a scalar or (N,). Compared with B_m = diag(I_m n_r^2), the inertia matrix gains the

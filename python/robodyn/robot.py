@@ -11,6 +11,7 @@ per row, evaluated in one C++ call with the GIL released.
 from __future__ import annotations
 
 import os
+import warnings as _warnings
 from typing import Any, Callable, NamedTuple, Optional, Sequence
 
 import numpy as np
@@ -18,6 +19,7 @@ import numpy as np
 from . import _core
 from . import parallel as _parallel
 from ._arrays import real_array
+from .errors import ModelWarning
 from . import task_space as _task_space
 
 _JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic}
@@ -211,21 +213,36 @@ class Robot:
     def from_urdf(cls, path_or_xml: str | os.PathLike, root: Optional[str] = None, tip: Optional[str] = None,
                   locked_joints: Sequence[str] = (), gravity: Sequence[float] = (0.0, 0.0, -9.81),
                   friction: bool = True, loops: Optional[Sequence] = None,
-                  actuated: Optional[Sequence] = None) -> Any:
+                  actuated: Optional[Sequence] = None, strict: bool = False, mimic: bool = True) -> Any:
         """Loads a URDF file, or URDF XML text (a str starting with "<").
 
         root/tip extract the chain between two links; locked_joints are welded at position 0;
         fixed joints are merged. Floating and planar joints are rejected. With `friction`, each
         joint's <dynamics damping="" friction=""> becomes viscous and Coulomb friction.
+        mimic: a <mimic joint= multiplier= offset=> joint follows its master through the
+        coordinate map (q_tree = T q + q0), so dof counts the independent joints; chains of mimics
+        resolve, and a master that is locked or outside root/tip fixes its followers at
+        multiplier * 0 + offset. mimic=False keeps every joint independent.
+        Inertias load as written: each rigid body (a link and the links welded to it) that is not
+        physically consistent gives one robodyn.ModelWarning naming its links and the violation
+        (round-off, below 1e-12 of the largest principal moment, is none); strict=True refuses
+        every such <inertial> instead. NaN, infinite values and negative masses always raise.
+        The default end effector is a leaf link named like a tool (tcp, tool0, ee, tool, hand,
+        gripper), else the leaf most joints away from the root (docs/architecture.md).
         loops: closes the URDF tree into a closed chain, [(frame_a, frame_b[, directions]), ...],
         with the `actuated` coordinates (default: the joints on the base): returns a
         robodyn.closed_chain.ClosedChainRobot instead of a Robot.
         """
-        options = (root or "", tip or "", list(locked_joints), gravity, friction)
+        options = (root or "", tip or "", list(locked_joints), gravity, friction, strict, mimic)
         if isinstance(path_or_xml, str) and path_or_xml.lstrip().startswith("<"):
-            robot = cls._from_model(_core.urdf_load_string(path_or_xml, *options))
+            model, warnings = _core.urdf_load_string(path_or_xml, *options)
         else:
-            robot = cls._from_model(_core.urdf_load(os.fspath(path_or_xml), *options))
+            model, warnings = _core.urdf_load(os.fspath(path_or_xml), *options)
+        for _kind, message, *_ in warnings:
+            _warnings.warn(f"URDF {message}; loaded as written (from_urdf(..., strict=True) refuses it; "
+                           "warnings.simplefilter('ignore', robodyn.ModelWarning) silences this)", ModelWarning,
+                           stacklevel=2)
+        robot = cls._from_model(model)
         if loops is None:
             if actuated is not None:
                 raise ValueError("from_urdf: actuated needs loops (a closed chain)")
@@ -263,6 +280,28 @@ class Robot:
         dh_rows = [_dh_row(row, i) for i, row in enumerate(rows)]
         return cls._from_model(_core.dh_build(dh_rows, _DH_CONVENTIONS[convention], gravity))
 
+    def to_urdf(self, path: Optional[str | os.PathLike] = None) -> str:
+        """The robot as URDF text, also written to the file `path` when given.
+
+        Robot.from_urdf(text, gravity=robot.gravity) reads back the same dynamics: bodies with
+        their inertias (fixed links merged), frames, joints with limits, viscous and Coulomb
+        friction as <dynamics damping friction>, and coordinate maps of <mimic> form. What URDF
+        cannot hold (gravity other than (0, 0, -9.81), motors, LuGre, Stribeck, asymmetric or
+        smoothed friction, other coordinate maps, infinite position limits of revolute and
+        prismatic joints) is listed in one robodyn.ModelWarning. A body whose frame lies off its
+        revolute joint's axis (DH frames) hangs on an added massless link "<body>_axis" that the
+        joint moves (docs/architecture.md, "URDF export").
+        """
+        text, lost = _core.urdf_to_string(self._model)
+        if lost:
+            items = "\n".join(f"  - {item}" for item in lost)
+            _warnings.warn(f"URDF export of {self.name or 'the robot'!r}: URDF cannot hold\n{items}", ModelWarning,
+                           stacklevel=2)
+        if path is not None:
+            with open(path, "w", encoding="utf-8") as file:
+                file.write(text)
+        return text
+
     # ---- description ----
 
     @property
@@ -293,6 +332,55 @@ class Robot:
         T = self._model.coordinate_map
         return ["prismatic" if any(types[k] == "prismatic" for k in np.flatnonzero(T[:, j])) else "revolute"
                 for j in range(self.dof)]
+
+    # ---- the coordinate map ----
+
+    @property
+    def tree_joint_names(self) -> list[str]:
+        """The names of the tree's joints, one per body (q_tree), which the coordinate map relates to q."""
+        return self._model.joint_names
+
+    def set_coordinate_map(self, T: Any, q0: Any = None, names: Optional[Sequence[str]] = None,
+                           limits: Optional[Sequence[dict]] = None) -> None:
+        """Relates the robot's N coordinates q to the tree's joint coordinates: q_tree = T q + q0.
+
+        T (tree_dof, N) of full column rank: column j says how q_j moves each tree joint (a mimic
+        joint: its multiplier in its master's column; a joint fixed at q0_k: a zero row); q0
+        (tree_dof,), default 0. names: the N coordinate names, limits: N dicts of lower, upper,
+        velocity, effort. By default a column with one tree joint moved by 1 at offset 0 (its
+        master) takes that joint's name and limits, the others are named q1..qN and unlimited. Every algorithm
+        then evaluates the mapped model (tau = T^T tau_tree, M = T^T M_tree T, docs/architecture.md);
+        motors and friction, which act on q, are cleared. Replaces any earlier map.
+        """
+        n = self._model.tree_dof
+        T = real_array(T, "T")
+        if T.ndim != 2 or T.shape[0] != n:
+            raise ValueError(f"coordinate map: T must have shape ({n}, N), one row per tree joint, got {T.shape}")
+        q0 = np.zeros(n) if q0 is None else real_array(q0, "q0")
+        own = [self._joint_of_column(T, q0, j) for j in range(T.shape[1])]
+        if names is None:
+            names = [self._model.joint_names[k] if k is not None else f"q{j + 1}" for j, k in enumerate(own)]
+        if limits is None:
+            joint_limits = [self._model.limits[k] if k is not None else _joint_limits(None, "") for k in own]
+        else:
+            if len(limits) != T.shape[1]:
+                raise ValueError(f"coordinate map: give one limits dict per coordinate ({T.shape[1]}), got {len(limits)}")
+            joint_limits = [_joint_limits(lim, f"coordinate '{name}'") for lim, name in zip(limits, names)]
+        self._model.set_coordinate_map(T, q0, list(names), joint_limits)
+        self._data = None
+
+    @staticmethod
+    def _joint_of_column(T: np.ndarray, q0: np.ndarray, j: int) -> Optional[int]:
+        """The one tree joint that column j moves by 1 at offset 0 (a master), if there is one."""
+        masters = np.flatnonzero((T[:, j] == 1.0) & (q0 == 0.0))
+        return int(masters[0]) if masters.size == 1 else None
+
+    @property
+    def coordinate_map(self) -> tuple:
+        """(T, q0) of q_tree = T q + q0: T (tree_dof, N), q0 (tree_dof,); the identity and 0 without a map."""
+        if self._model.has_coordinate_map:
+            return self._model.coordinate_map, self._model.coordinate_offset
+        return np.eye(self._model.tree_dof), np.zeros(self._model.tree_dof)
 
     @property
     def gravity(self) -> np.ndarray:
@@ -348,11 +436,12 @@ class Robot:
             raise ValueError(f"{name} must be finite, got {v}")
         return v
 
-    def _torques(self, tau: Any, name: str) -> np.ndarray:
-        """`tau` as a finite (N,) or (T, N) float array."""
+    def _torques(self, tau: Any, name: str, size: Optional[int] = None) -> np.ndarray:
+        """`tau` as a finite (n,) or (T, n) float array, n = `size` (default N)."""
+        n = self.dof if size is None else size
         t = real_array(tau, name)
-        if t.ndim not in (1, 2) or t.shape[-1] != self.dof:
-            raise ValueError(f"{name} has shape {t.shape}, expected ({self.dof},) or (T, {self.dof})")
+        if t.ndim not in (1, 2) or t.shape[-1] != n:
+            raise ValueError(f"{name} has shape {t.shape}, expected ({n},) or (T, {n})")
         if not np.all(np.isfinite(t)):
             raise ValueError(f"{name} must be finite")
         return t
@@ -409,18 +498,27 @@ class Robot:
         """B_m = Gamma^T diag(I_m) Gamma (N, N), the rotor inertia seen by the joints; zeros without motors."""
         return self._model.B_m if self._model.has_motors else np.zeros((self.dof, self.dof))
 
+    def _square_transmission(self, where: str) -> np.ndarray:
+        """Gamma, which must have one motor per joint for `where` (an MJCF robot may have fewer)."""
+        G = self.transmission
+        if G.shape[0] != self.dof:
+            raise ValueError(f"{where}: the robot has {G.shape[0]} motors on {self.dof} joints (transmission Gamma "
+                             f"{G.shape[0]} x {self.dof}); Gamma^-1 needs one motor per joint")
+        return G
+
     def motor_torque(self, tau: Any) -> np.ndarray:
         """The motor torques tau_m = Gamma^-T tau that give the joint torques tau: (N,) or (T, N)."""
         tau = self._torques(tau, "tau")
-        return np.linalg.solve(self.transmission.T, tau.T).T
+        return np.linalg.solve(self._square_transmission("motor_torque").T, tau.T).T
 
     def joint_torque(self, tau_m: Any) -> np.ndarray:
-        """The joint torques tau = Gamma^T tau_m of the motor torques tau_m: (N,) or (T, N)."""
-        return self._torques(tau_m, "tau_m") @ self.transmission
+        """The joint torques tau = Gamma^T tau_m of the motor torques tau_m: (motors,) or (T, motors)."""
+        G = self.transmission
+        return self._torques(tau_m, "tau_m", G.shape[0]) @ G
 
     def _motor_side_inertia(self, Q: np.ndarray) -> np.ndarray:
         """diag(Gamma^-T (M(q) + B_m) Gamma^-1) = I_m + diag(Gamma^-T M(q) Gamma^-1) for each row of Q (T, N)."""
-        G_inv = np.linalg.inv(self.transmission)
+        G_inv = np.linalg.inv(self._square_transmission("motor_side"))
         return np.einsum("ji,tjk,ki->ti", G_inv, self.mass_matrix(Q), G_inv)
 
     def _search_box(self, lower: Any, upper: Any) -> tuple:

@@ -12,6 +12,26 @@ import robodyn as rd
 P = dict(m1=3.0, m2=2.0, l1=0.6, l2=0.4, d1=0.25, d2=0.15, I1=0.07, I2=0.03, g0=9.81)
 
 
+# two arms on the base, each with a second joint that mimics the first: q = (q_a, q_b)
+TWIN_MIMIC_URDF = """<robot name="twin">
+  <link name="base"/>
+  <link name="a1"><inertial><origin xyz="0.2 0 0"/><mass value="1.5"/><inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="a2"><inertial><origin xyz="0.15 0 0"/><mass value="0.8"/><inertia ixx="0.005" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="b1"><inertial><origin xyz="0 0.2 0"/><mass value="1.2"/><inertia ixx="0.02" iyy="0.01" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="b2"><inertial><origin xyz="0 0.1 0"/><mass value="0.6"/><inertia ixx="0.01" iyy="0.004" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="qa" type="revolute"><parent link="base"/><child link="a1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
+  <joint name="qa2" type="revolute"><parent link="a1"/><child link="a2"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/><mimic joint="qa" multiplier="-0.5" offset="0.2"/></joint>
+  <joint name="qb" type="revolute"><parent link="base"/><child link="b1"/><origin xyz="1 0 0"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
+  <joint name="qb2" type="revolute"><parent link="b1"/><child link="b2"/><origin xyz="0 0.4 0"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="50" velocity="3"/><mimic joint="qb" multiplier="1.5"/></joint>
+</robot>"""
+
+
+def twin_mimic():
+    """The two-arm robot of TWIN_MIMIC_URDF: four tree joints, two coordinates (q_a, q_b), both
+    masters on the base."""
+    return rd.Robot.from_urdf(TWIN_MIMIC_URDF)
+
+
 def robot_2r():
     return rd.models.planar_2r(**P)
 

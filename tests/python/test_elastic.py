@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import robodyn as rd
-from hand_models import rigid_2r, robot_2r, rotor_terms_2r
+from hand_models import rigid_2r, robot_2r, rotor_terms_2r, twin_mimic
 
 RNG = np.random.default_rng(11)
 KINDS = ["reduced", "complete"]
@@ -341,7 +341,24 @@ def test_bad_inputs_raise(kind):
         ej.energy(np.full(8, np.nan))
 
 
-def test_a_robot_with_a_coordinate_map_is_rejected():
-    exact = rd.with_rotor_bodies(robot_2r(), I_M, N_R)
-    with pytest.raises(ValueError, match="coordinate map"):
-        rd.ElasticJointRobot(exact, K, B)
+def test_a_robot_with_a_coordinate_map(assert_close):
+    """Mimic joints: the reduced model's links are the mapped rigid robot, M(q) qdd + h + K (q - theta)
+    + D (qd - thetad) = 0 and B thetadd + K (theta - q) + D (thetad - qd) = tau, computed here from
+    the rigid robot's own M and h; the complete model's rotors sit on the masters (both on the base),
+    so its stiff limit is M + diag(I_m n^2)."""
+    rigid = twin_mimic()
+    D = np.array([0.3, 0.2])
+    ej = rd.ElasticJointRobot(rigid, K, B, D)
+    assert ej.dof == 2 and rigid.dof == 2
+    x, tau = RNG.normal(size=8), RNG.normal(size=2)
+    q, theta, qd, thetad = np.split(x, 4)
+    u = -K * (q - theta) - D * (qd - thetad)
+    qdd = np.linalg.solve(rigid.mass_matrix(q), u - rigid.nonlinear_effects(q, qd))
+    assert_close("mapped elastic xdot", ej.dynamics(x, tau), np.concatenate([qd, thetad, qdd, (tau - u) / B]))
+    exact = rd.with_rotor_bodies(rigid, I_M, N_R)
+    assert exact.dof == 2
+    assert_close("mapped rotor bodies M", exact.mass_matrix(q), rigid.mass_matrix(q) + np.diag(I_M * N_R**2))
+    assert_close("mapped rotor bodies g", exact.gravity_torque(q), rigid.gravity_torque(q))
+    complete = rd.ElasticJointRobot(rigid, K, B, D, model="complete", gear_ratio=N_R)
+    assert complete.dof == 2
+    assert_close("mapped complete xdot", complete.dynamics(x, tau), ej.dynamics(x, tau), 1e-9)

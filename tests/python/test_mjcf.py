@@ -289,6 +289,12 @@ def test_motors_on_some_joints_only(assert_close):
     tau = robot.inverse_dynamics(q, qd, qdd)
     for method in ("aba", "cholesky"):
         assert_close("mjcf partial motors qdd", copy.forward_dynamics(q, qd, tau, method=method), qdd, TOL)
+    # tau = Gamma^T tau_m holds with two motors; Gamma^-1 does not exist
+    G = robot.transmission
+    np.testing.assert_array_equal(robot.joint_torque([1.0, -2.0]), np.array([1.0, -2.0]) @ G)
+    for call in (lambda: robot.motor_torque(tau), lambda: robot.motor_side(q, search=False)):
+        with pytest.raises(ValueError, match=f"{G.shape[0]} motors on {robot.dof} joints"):
+            call()
 
 
 def test_tree_mapping():

@@ -187,5 +187,5 @@ def test_bad_rotor_parameters_raise(kwargs, message):
 
 def test_rotor_bodies_are_added_once():
     exact = rd.with_rotor_bodies(robot_2r(), 1e-4, 10.0)
-    with pytest.raises(ValueError, match="coordinate map"):
+    with pytest.raises(ValueError, match="'joint1_rotor' is already used"):
         rd.with_rotor_bodies(exact, 1e-4, 10.0)
