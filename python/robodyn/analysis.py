@@ -19,6 +19,7 @@ from typing import Optional
 import numpy as np
 
 from . import _core
+from ._names import unknown
 from .robot import Robot
 
 __all__ = ["Bound", "CouplingStructure", "Counterweight", "DynamicBounds", "GravityStructure", "ParallelogramDecoupling",
@@ -228,7 +229,7 @@ def counterweight(robot: Robot, link: str, direction=None, distance: Optional[fl
     if robot._model.has_coordinate_map:
         raise ValueError("counterweight: needs a robot without a coordinate map (one coordinate per joint)")
     if link not in robot.body_names:
-        raise ValueError(f"counterweight: unknown link {link!r}, expected one of {robot.body_names}")
+        raise ValueError(f"counterweight: {unknown('link', link, robot.body_names)}")
     if robot.joint_types[robot.body_names.index(link)] != "revolute":
         raise ValueError(f"counterweight: the joint of {link!r} is not revolute")
     Q = generic_configurations(robot, samples, seed)

@@ -22,6 +22,7 @@ import numpy as np
 from . import _core
 from . import parallel as _parallel
 from ._arrays import real_array, require_finite, samples
+from ._names import unknown
 from .robot import Robot
 
 __all__ = ["ClosedChainRobot"]
@@ -82,7 +83,7 @@ class ClosedChainRobot:
         names = model.frame_names
         for frame in loop[:2]:
             if frame not in names:
-                raise ValueError(f"loops[{k}]: unknown frame {frame!r}")
+                raise ValueError(f"loops[{k}]: {unknown('frame', frame, names)}")
         D = _directions(loop[2] if len(loop) == 3 else None, f"loops[{k}]")
         return _core.LoopConstraint(model.frame_id(loop[0]), model.frame_id(loop[1]), D)
 
@@ -95,7 +96,7 @@ class ClosedChainRobot:
         for a in actuated:
             if isinstance(a, str):
                 if a not in names:
-                    raise ValueError(f"actuated: unknown coordinate {a!r}, expected one of {names}")
+                    raise ValueError(f"actuated: {unknown('coordinate', a, names)}")
                 indices.append(names.index(a))
             else:
                 indices.append(int(a))
@@ -166,9 +167,9 @@ class ClosedChainRobot:
         {coordinate name: value} (the others 0)."""
         if isinstance(value, dict):
             names = self.tree.joint_names
-            unknown = set(value) - set(names)
-            if unknown:
-                raise ValueError(f"q_guess: unknown coordinates {sorted(unknown)}, expected some of {names}")
+            for name in value:
+                if name not in names:
+                    raise ValueError(f"q_guess: {unknown('coordinate', name, names)}")
             value = [value.get(name, 0.0) for name in names]
         q = np.asarray(value, dtype=float)
         if q.shape != (self.tree_dof,) or not np.all(np.isfinite(q)):
