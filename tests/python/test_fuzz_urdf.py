@@ -73,6 +73,7 @@ class Joint:
     axis: str = "0 0 1"
     limit: Optional[dict] = None        # lower, upper, velocity, effort as text
     dynamics: Optional[dict] = None     # damping, friction as text
+    mimic: Optional[dict] = None        # joint, multiplier, offset as text
 
     def xml(self) -> str:
         parts = [f'<joint name="{self.name}" type="{self.type}"><parent link="{self.parent}"/>',
@@ -83,6 +84,8 @@ class Joint:
             parts.append("<limit " + " ".join(f'{k}="{v}"' for k, v in self.limit.items()) + "/>")
         if self.dynamics is not None:
             parts.append("<dynamics " + " ".join(f'{k}="{v}"' for k, v in self.dynamics.items()) + "/>")
+        if self.mimic is not None:
+            parts.append("<mimic " + " ".join(f'{k}="{v}"' for k, v in self.mimic.items()) + "/>")
         return "".join(parts) + "</joint>"
 
 
@@ -408,6 +411,21 @@ def defect_second_parent(d, draw):
     return child
 
 
+def defect_mimic_cycle(d, draw):
+    """Two moving joints that mimic each other."""
+    a, b = d.joints[0], d.joints[1]
+    _set_joint(d, a, mimic={"joint": b.name})
+    _set_joint(d, b, mimic={"joint": a.name, "multiplier": text(draw(finite))})
+    return a.name
+
+
+def defect_mimic_unknown_joint(d, draw):
+    """A mimic of a joint the file does not have (a ModelWarning; strict=True refuses it)."""
+    joint = first(d, ("revolute", "prismatic"))
+    _set_joint(d, joint, mimic={"joint": "no_such_joint"})
+    return "no_such_joint"
+
+
 def defect_cycle_through_root(d, draw):
     """Every link has a parent: no root."""
     if len(d.links) < 2:
@@ -434,12 +452,14 @@ DEFECTS = {f.__name__[len("defect_"):]: f for f in [
     defect_missing_inertia_component, defect_indefinite_inertia, defect_bad_com, defect_joint_type,
     defect_zero_axis, defect_bad_axis, defect_bad_origin, defect_reversed_limits, defect_negative_effort,
     defect_bad_limit_number, defect_missing_limit, defect_bad_dynamics, defect_duplicate_link,
-    defect_duplicate_joint, defect_second_parent, defect_cycle_through_root, defect_disconnected_link,
+    defect_duplicate_joint, defect_second_parent, defect_mimic_cycle, defect_mimic_unknown_joint,
+    defect_cycle_through_root, defect_disconnected_link,
     defect_missing_link]}
 
 
-# an unphysical inertia loads as written with a ModelWarning naming the link; strict=True refuses it
-LOADED_WITH_A_WARNING = {"indefinite_inertia"}
+# an unphysical inertia and a mimic of an unknown joint load with a ModelWarning naming the element;
+# strict=True refuses them
+LOADED_WITH_A_WARNING = {"indefinite_inertia", "mimic_unknown_joint"}
 
 
 @pytest.mark.parametrize("defect", sorted(DEFECTS))
