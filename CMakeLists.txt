@@ -71,6 +71,7 @@ add_library(robodyn SHARED
   cpp/src/task_space.cpp
   cpp/src/dh.cpp
   cpp/src/urdf.cpp
+  cpp/src/urdf_export.cpp
 )
 add_library(robodyn::robodyn ALIAS robodyn)
 target_include_directories(robodyn PUBLIC

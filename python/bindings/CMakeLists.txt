@@ -5,6 +5,7 @@ pybind11_add_module(_core
   module.cpp
   bind_model.cpp
   bind_builders.cpp
+  bind_export.cpp
   bind_dynamics.cpp
   bind_friction.cpp
   bind_kinematics.cpp

@@ -12,6 +12,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = ROBODYN_TO_STRING(ROBODYN_VERSION);
   robodyn::python::bind_model(m);
   robodyn::python::bind_builders(m);
+  robodyn::python::bind_export(m);
   robodyn::python::bind_dynamics(m);
   robodyn::python::bind_friction(m);
   robodyn::python::bind_kinematics(m);
