@@ -125,7 +125,8 @@ std::size_t tool_rank(const std::string& name) {
     else words.back() += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   }
   const auto filler = [](const std::string& w) {
-    return w.empty() || w == "link" || w == "frame" || std::all_of(w.begin(), w.end(), ::isdigit);
+    return w.empty() || w == "link" || w == "frame" ||
+           std::all_of(w.begin(), w.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
   };
   while (!words.empty() && filler(words.back())) words.pop_back();
   if (words.empty()) return tool_tokens.size();
@@ -167,8 +168,7 @@ class Builder {
     model_ = Model(root->name);
     model_.name = urdf_.getName();
     model_.set_gravity(options_.gravity);
-    group_.emplace_back();  // the links welded to the base
-    group_[0].push_back(root->name);
+    group_ = {{root->name}};  // the links welded to the base
     add_to_base(*root, Placement{});
     if (options_.tip.empty()) {
       add_subtree(*root);
