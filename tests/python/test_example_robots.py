@@ -110,7 +110,8 @@ def test_some_files_have_mimic_joints_pinocchio_builds():
 
 @pytest.mark.parametrize("path", MIMIC_FILES, ids=_name)
 def test_mimic_model_is_pinocchios(path):
-    """Against Pinocchio's own mimic model: the same independent coordinates, M, g and tau."""
+    """Against Pinocchio's own mimic model: the same independent coordinates, M, g, tau, forward
+    dynamics and the Jacobians of the end effector and the last body (a follower's on the Panda)."""
     robot, _ = _load(path)
     model = _pinocchio_loads(path, mimic=True)
     assert robot.dof == model.nv
@@ -122,6 +123,8 @@ def test_mimic_model_is_pinocchios(path):
         _assert_close("g", robot.gravity_torque(q), oracle.gravity_torque(q))
         _assert_close("tau", robot.inverse_dynamics(q, qd, qdd), oracle.inverse_dynamics(q, qd, qdd))
         _assert_close("qdd", robot.forward_dynamics(q, qd, robot.inverse_dynamics(q, qd, qdd)), qdd)
+        for frame in (robot.end_effector, robot.body_names[-1]):
+            _assert_close(f"J {frame}", robot.jacobian(q, frame), oracle.jacobian(q, frame))
 
 
 def test_mimic_counts_of_the_issue():

@@ -136,7 +136,8 @@ NOT_FUZZED_HERE = {
     "add_body", "add_frame", "from_urdf", "from_dh", "set_motors", "set_transmission", "set_friction",
     "with_rotor_bodies", "coordinate_change", "inertial_parameters", "friction", "name", "dof", "joint_names",
     "body_names", "frame_names", "joint_types", "gravity", "limits", "masses", "total_mass", "end_effector",
-    "transmission", "rotor_inertia", "reflected_inertia",
+    "transmission", "rotor_inertia", "reflected_inertia", "from_mjcf", "to_urdf", "coordinate_map",
+    "tree_joint_names", "set_coordinate_map",
 }
 
 
@@ -313,11 +314,13 @@ PER_JOINT = {
     "set_transmission.Gamma": lambda r, v: r.set_transmission(v, rotor_inertia=1e-4),
     "with_rotor_bodies.rotor_inertia": lambda r, v: r.with_rotor_bodies(v, gear_ratio=10.0),
     "gravity": lambda r, v: setattr(r, "gravity", v),
+    "set_coordinate_map.T": lambda r, v: r.set_coordinate_map(v),
+    "set_coordinate_map.q0": lambda r, v: r.set_coordinate_map(np.eye(N), v),
     "ElasticJointRobot.stiffness": lambda r, v: rd.ElasticJointRobot(r, stiffness=v, motor_inertia=1.0),
     "ElasticJointRobot.motor_inertia": lambda r, v: rd.ElasticJointRobot(r, stiffness=100.0, motor_inertia=v),
     "ElasticJointRobot.damping": lambda r, v: rd.ElasticJointRobot(r, stiffness=100.0, motor_inertia=1.0, damping=v),
 }
-PER_JOINT_SHAPE = {"set_transmission.Gamma": (N, N), "gravity": (3,)}
+PER_JOINT_SHAPE = {"set_transmission.Gamma": (N, N), "set_coordinate_map.T": (N, N), "gravity": (3,)}
 
 
 @pytest.mark.parametrize("target", sorted(PER_JOINT))

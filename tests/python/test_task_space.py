@@ -109,6 +109,7 @@ def redundant_cases(panda_urdf, panda_fingers, random_robot_urdf):
     """(robot, rows) with more joints than task rows."""
     panda = rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
     tree = rd.Robot.from_urdf(random_robot_urdf(9, 1, False))
+    tree.end_effector = tree.body_names[-1]  # the chain's tip (its default is a leaf named tool0 on link0)
     return [(panda, None), (panda, "linear"), (tree, None), (rd.models.articulated_3r(), ("x", "z")),
             (rd.models.planar(lengths=[0.5, 0.4, 0.3], masses=[2.0, 1.5, 1.0]), ("x", "y"))]
 
