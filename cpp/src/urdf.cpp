@@ -351,18 +351,42 @@ class Builder {
 
   // ---- mimic joints ----
 
-  // joint `name` as a function of an independent tree joint: chains of mimics resolved, a
-  // master that is locked or not in the model fixed at 0
+  // joint `name` as a function of an independent tree joint: the chain of mimics followed to its
+  // end, and composed up to the first master that is locked or not in the model (fixed at 0)
   Follow follow(const std::string& name) {
     Follow f;
+    const MimicChain chain = mimic_chain(name);
+    for (const ::urdf::Joint* joint : chain.joints) {
+      // q_joint = m q_master + o, so far q_name = f.multiplier q_joint + f.offset
+      f.offset += f.multiplier * joint->mimic->offset;
+      f.multiplier *= joint->mimic->multiplier;
+      const std::string& master = joint->mimic->joint_name;
+      if (is_locked(*urdf_.getJoint(master)) || !is_tree_joint(master)) return finite(name, f);
+    }
+    f.master = chain.end;
+    return finite(name, f);
+  }
+
+  static Follow finite(const std::string& name, const Follow& f) {
+    if (!std::isfinite(f.multiplier) || !std::isfinite(f.offset))
+      throw ModelError("joint '" + name + "' <mimic>: multiplier and offset must be finite");
+    return f;
+  }
+
+  // the joints from `name` on that mimic a master, in order, and the independent joint they end
+  // at. Cycles and mimics of fixed joints are refused; a mimic of a joint the file lacks ends the
+  // chain there (a warning, or refused with strict)
+  struct MimicChain {
+    std::vector<const ::urdf::Joint*> joints;
+    std::string end;
+  };
+  MimicChain mimic_chain(const std::string& name) {
+    MimicChain chain;
     std::vector<std::string> seen{name};
-    std::string at = name;
-    for (;;) {
+    for (std::string at = name;;) {
       const ::urdf::JointConstSharedPtr joint = urdf_.getJoint(at);
-      if (!joint->mimic) {
-        f.master = at;
-        break;
-      }
+      chain.end = at;
+      if (!joint->mimic) return chain;
       const std::string& master = joint->mimic->joint_name;
       const ::urdf::JointConstSharedPtr m = urdf_.getJoint(master);
       if (!m) {
@@ -371,26 +395,20 @@ class Builder {
         if (options_.strict) throw ModelError(what);
         if (at == name)  // once, for the joint itself
           warnings_.push_back({LoadWarning::Kind::Mimic, at, {}, false, 0.0, what + "; '" + at + "' stays independent"});
-        f.master = at;
-        break;
+        return chain;
       }
       if (m->type == ::urdf::Joint::FIXED || m->type == ::urdf::Joint::FLOATING || m->type == ::urdf::Joint::PLANAR)
-        throw ModelError("joint '" + at + "' mimics joint '" + master + "', which is not a revolute, continuous or prismatic joint");
+        throw ModelError("joint '" + at + "' mimics joint '" + master +
+                         "', which is not a revolute, continuous or prismatic joint");
       if (std::find(seen.begin(), seen.end(), master) != seen.end()) {
         std::string cycle;
         for (const std::string& s : seen) cycle += "'" + s + "' -> ";
         throw ModelError("mimic joints form a cycle: " + cycle + "'" + master + "'");
       }
       seen.push_back(master);
-      // q_at = m q_master + o, so far q_name = f.multiplier q_at + f.offset
-      f.offset += f.multiplier * joint->mimic->offset;
-      f.multiplier *= joint->mimic->multiplier;
+      chain.joints.push_back(joint.get());
       at = master;
     }
-    if (is_locked(*urdf_.getJoint(f.master)) || !is_tree_joint(f.master)) f.master.clear();
-    if (!std::isfinite(f.multiplier) || !std::isfinite(f.offset))
-      throw ModelError("joint '" + name + "' <mimic>: multiplier and offset must be finite");
-    return f;
   }
 
   bool is_tree_joint(const std::string& name) const {

@@ -93,8 +93,9 @@ class Equilibrium(NamedTuple):
 class ElasticJointRobot:
     """A robot whose joints are elastic: N links, N motors, springs K and dampers D between them.
 
-    robot: the rigid robot (its links; a fixed-base tree without coordinate map). Its motors, if
-    any, are replaced by the elastic model's, its friction acts on the links.
+    robot: the rigid robot (its links: a fixed-base tree, with or without a coordinate map such as
+    mimic joints; one motor per coordinate, at the joint it drives). Its motors, if any, are
+    replaced by the elastic model's, its friction acts on the links.
     stiffness K (> 0), motor_inertia B (> 0, after the gears: B_i = I_m,i n_r,i^2), damping D
     (>= 0, default none): scalars or (N,).
     model: "reduced" (De Luca/Spong: only the rotor spin enters the kinetic energy, M =

@@ -222,7 +222,8 @@ class Robot:
         mimic: a <mimic joint= multiplier= offset=> joint follows its master through the
         coordinate map (q_tree = T q + q0), so dof counts the independent joints; chains of mimics
         resolve, and a master that is locked or outside root/tip fixes its followers at
-        multiplier * 0 + offset. mimic=False keeps every joint independent.
+        multiplier * 0 + offset (a locked follower is welded at 0). mimic=False keeps every
+        joint independent.
         Inertias load as written: each rigid body (a link and the links welded to it) that is not
         physically consistent gives one robodyn.ModelWarning naming its links and the violation
         (round-off, below 1e-12 of the largest principal moment, is none); strict=True refuses
@@ -347,8 +348,9 @@ class Robot:
         T (tree_dof, N) of full column rank: column j says how q_j moves each tree joint (a mimic
         joint: its multiplier in its master's column; a joint fixed at q0_k: a zero row); q0
         (tree_dof,), default 0. names: the N coordinate names, limits: N dicts of lower, upper,
-        velocity, effort. By default a column with one tree joint moved by 1 at offset 0 (its
-        master) takes that joint's name and limits, the others are named q1..qN and unlimited. Every algorithm
+        velocity, effort. By default a column takes the name and limits of its master, the first
+        tree joint it moves by 1 at offset 0 (as the URDF loader names mimic coordinates); a
+        column without one is named q1..qN and unlimited. Every algorithm
         then evaluates the mapped model (tau = T^T tau_tree, M = T^T M_tree T, docs/architecture.md);
         motors and friction, which act on q, are cleared. Replaces any earlier map.
         """
@@ -357,6 +359,8 @@ class Robot:
         if T.ndim != 2 or T.shape[0] != n:
             raise ValueError(f"coordinate map: T must have shape ({n}, N), one row per tree joint, got {T.shape}")
         q0 = np.zeros(n) if q0 is None else real_array(q0, "q0")
+        if q0.shape != (n,):
+            raise ValueError(f"coordinate map: q0 must have shape ({n},), one entry per tree joint, got {q0.shape}")
         own = [self._joint_of_column(T, q0, j) for j in range(T.shape[1])]
         if names is None:
             names = [self._model.joint_names[k] if k is not None else f"q{j + 1}" for j, k in enumerate(own)]
@@ -371,9 +375,9 @@ class Robot:
 
     @staticmethod
     def _joint_of_column(T: np.ndarray, q0: np.ndarray, j: int) -> Optional[int]:
-        """The one tree joint that column j moves by 1 at offset 0 (a master), if there is one."""
+        """The first tree joint that column j moves by 1 at offset 0 (its master), if there is one."""
         masters = np.flatnonzero((T[:, j] == 1.0) & (q0 == 0.0))
-        return int(masters[0]) if masters.size == 1 else None
+        return int(masters[0]) if masters.size else None
 
     @property
     def coordinate_map(self) -> tuple:
