@@ -135,7 +135,7 @@ def panda(t_final):
 
 
 def elastic_panda(t_final):
-    """The reduced elastic-joint model (MATH.md §3) of Panda under elastic-joint PD; on the
+    """The reduced elastic-joint model (docs/math.md §3) of Panda under elastic-joint PD; on the
     Pinocchio side the link equation by pinocchio.aba and the motor equation in numpy."""
     urdf = panda_urdf()
     robot = rd.Robot.from_urdf(urdf, locked_joints=FINGERS)

@@ -1,4 +1,4 @@
-"""LQR at the upright equilibrium of the planar 2R (MATH.md §4): linearize, design, simulate.
+"""LQR at the upright equilibrium of the planar 2R (docs/math.md §4.3): linearize, design, simulate.
 
 Both links pointing up, q_e = (pi/2, 0), is an equilibrium held by u_e = g(q_e), but an
 unstable one: the linearization A = [[0, I], [-M^-1 G, 0]] has an eigenvalue with a positive

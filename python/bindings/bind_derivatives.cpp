@@ -100,7 +100,7 @@ void def_gravity_jacobian(py::module_& m) {
 void def_coriolis_derivatives(py::module_& m) {
   const char* doc =
       "(dc_dq, dc_dqd), (N, N) each, of the Coriolis and centrifugal vector c(q, qd) (rigid-body terms; "
-      "dc_dq is C1 of the lecture's linearization).";
+      "dc_dq is C1 of the linearization in docs/math.md §4.3).";
   m.def(
       "coriolis_derivatives",
       [](const Model& model, Data& data, const Array& q, const Array& qd) {
@@ -159,7 +159,7 @@ void def_forward_dynamics_derivatives(py::module_& m) {
 void def_linearize(py::module_& m) {
   const char* doc =
       "(A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), "
-      "A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (MATH.md §4).";
+      "A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (docs/math.md §4.3).";
   m.def(
       "linearize",
       [](const Model& model, Data& data, const Array& q, const Array& qd, const Array& qdd) {

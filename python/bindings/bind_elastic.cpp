@@ -1,4 +1,4 @@
-// Motor rotors as bodies and elastic joints (MATH.md §2-3): the model builders, the
+// Motor rotors as bodies and elastic joints (docs/math.md §2-3): the model builders, the
 // elastic-joint state derivative and the total energy. x = [q, theta, qd, thetad] (4N).
 #include <pybind11/native_enum.h>
 

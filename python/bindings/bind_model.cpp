@@ -45,7 +45,7 @@ void bind_parameters(py::module_& m) {
       .finalize();
 
   py::class_<JointFriction>(m, "JointFriction",
-                            "Friction of one joint (MATH.md section 2); the levels are magnitudes >= 0.\n"
+                            "Friction of one joint (docs/math.md section 2); the levels are magnitudes >= 0.\n"
                             "Static: F_V v + (F_C + (F_S - F_C) exp(-|v / v_s|^delta)) s(v), F_C = coulomb_pos for\n"
                             "v > 0 and coulomb_neg for v < 0, s = sgn or tanh(v / smoothing); no Stribeck term while\n"
                             "breakaway is 0. LuGre: dz/dt = v - sigma0 |v| z / g(v), tau_f = sigma0 z + sigma1 dz/dt +\n"

@@ -64,7 +64,7 @@ class FrictionKind(enum.Enum):
         ...
 class JointFriction:
     """
-    Friction of one joint (MATH.md section 2); the levels are magnitudes >= 0.
+    Friction of one joint (docs/math.md section 2); the levels are magnitudes >= 0.
     Static: F_V v + (F_C + (F_S - F_C) exp(-|v / v_s|^delta)) s(v), F_C = coulomb_pos for
     v > 0 and coulomb_neg for v < 0, s = sgn or tanh(v / smoothing); no Stribeck term while
     breakaway is 0. LuGre: dz/dt = v - sigma0 |v| z / g(v), tau_f = sigma0 z + sigma1 dz/dt +
@@ -499,11 +499,11 @@ def coriolis_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, num
     """
 def coriolis_derivatives(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
-    (dc_dq, dc_dqd), (N, N) each, of the Coriolis and centrifugal vector c(q, qd) (rigid-body terms; dc_dq is C1 of the lecture's linearization).
+    (dc_dq, dc_dqd), (N, N) each, of the Coriolis and centrifugal vector c(q, qd) (rigid-body terms; dc_dq is C1 of the linearization in docs/math.md §4.3).
     """
 def coriolis_derivatives_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
-    (dc_dq, dc_dqd), (N, N) each, of the Coriolis and centrifugal vector c(q, qd) (rigid-body terms; dc_dq is C1 of the lecture's linearization). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    (dc_dq, dc_dqd), (N, N) each, of the Coriolis and centrifugal vector c(q, qd) (rigid-body terms; dc_dq is C1 of the linearization in docs/math.md §4.3). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def coriolis_matrix(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -647,11 +647,11 @@ def kinetic_energy_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLik
     """
 def linearize(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
-    (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (MATH.md §4).
+    (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (docs/math.md §4.3).
     """
 def linearize_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
-    (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (MATH.md §4). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (docs/math.md §4.3). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
 def loop_acceleration_bias(chain: ClosedChain, data: ClosedChainData, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """

@@ -1,4 +1,4 @@
-// Test robots: seeded random trees, the planar 2R of MATH.md, a URDF with fixed links and
+// Test robots: seeded random trees, the planar 2R of docs/math.md §1.1, a URDF with fixed links and
 // prismatic joints, and a DH arm.
 #pragma once
 
@@ -70,7 +70,7 @@ inline Model random_tree(int N, bool branched, unsigned seed) {
   return model;
 }
 
-/// Parameters of the planar 2R of MATH.md: link lengths l, masses m, CoM distances d from
+/// Parameters of the planar 2R of docs/math.md §1.1: link lengths l, masses m, CoM distances d from
 /// the joints, inertias I about the CoMs normal to the plane, gravity g0.
 struct Planar2R {
   double l1, l2, m1, m2, d1, d2, I1, I2, g0;

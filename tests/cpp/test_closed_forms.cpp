@@ -1,4 +1,4 @@
-// Closed-form oracles: the planar 2R of MATH.md (built with add_body and from DH tables),
+// Closed-form oracles: the planar 2R of docs/math.md §1.1 (built with add_body and from DH tables),
 // single pendulums, and a Cartesian robot.
 #include <cmath>
 
@@ -16,7 +16,7 @@ struct Dynamics {
   Eigen::Vector2d c, g;
 };
 
-// MATH.md §1, canonical planar 2R
+// docs/math.md §1.1, canonical planar 2R
 Dynamics planar_2r_closed_form(const Planar2R& p, const VectorXd& q, const VectorXd& qd) {
   const double a1 = p.I1 + p.m1 * p.d1 * p.d1 + p.I2 + p.m2 * p.d2 * p.d2 + p.m2 * p.l1 * p.l1;
   const double a2 = p.m2 * p.l1 * p.d2, a3 = p.I2 + p.m2 * p.d2 * p.d2;

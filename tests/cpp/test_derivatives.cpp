@@ -70,7 +70,7 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
   CHECK_NEAR(d.dtau_dqd,
              central_differences([&](const VectorXd& x) { return VectorXd(rnea(model, fd, q, x, qdd)); }, qd), tol);
 
-  // G = dg/dq, and the lecture's split D = G + C1 + d(M qdd)/dq at constant qdd
+  // G = dg/dq, and the split D = G + C1 + d(M qdd)/dq of docs/math.md §4.3 at constant qdd
   const MatrixXd G = gravity_jacobian(model, data, q);
   CHECK_NEAR(G, central_differences([&](const VectorXd& x) { return VectorXd(gravity_torque(model, fd, x)); }, q), tol);
   const InverseDynamicsDerivatives c = coriolis_derivatives(model, data, q, qd);
@@ -107,7 +107,7 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
   CHECK_NEAR(lin.B, central_differences([&](const VectorXd& w) { return state_equation(x, w); }, u), tol);
 }
 
-// At an equilibrium (q_e, 0, 0) without friction: A = [[0, I], [-M^-1 G, 0]] (MATH.md §4).
+// At an equilibrium (q_e, 0, 0) without friction: A = [[0, I], [-M^-1 G, 0]] (docs/math.md §4.3).
 void check_equilibrium() {
   const Model model = random_tree(9, true, 7);
   Rng rng(8);

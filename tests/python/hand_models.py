@@ -1,4 +1,4 @@
-"""Hand-derived models for the rotor and elastic-joint tests: the planar 2R of MATH.md §1 (vertical
+"""Hand-derived models for the rotor and elastic-joint tests: the planar 2R of docs/math.md §1.1 (vertical
 plane, relative angles) and the terms its motors add when they sit on the joint axes, rotor 1 on
 the base and rotor 2 (mass m_r2, at joint 2) on link 1:
     T_rotors = 1/2 I_m1 (n1 w1)^2 + 1/2 m_r2 l1^2 qd1^2 + 1/2 I_m2 (qd1 + n2 w2)^2,
@@ -37,7 +37,7 @@ def robot_2r():
 
 
 def planar_2r_closed_form(p, q, qd):
-    """M, c, g of MATH.md's canonical 2R (§1) from its a1..a5, for the parameters `p`."""
+    """M, c, g of the canonical 2R (docs/math.md §1.1) from its a1..a5, for the parameters `p`."""
     m1, m2, l1, d1, d2, I1, I2, g0 = (p[k] for k in ("m1", "m2", "l1", "d1", "d2", "I1", "I2", "g0"))
     a1 = I1 + m1 * d1**2 + I2 + m2 * d2**2 + m2 * l1**2
     a2, a3 = m2 * l1 * d2, I2 + m2 * d2**2
@@ -50,7 +50,7 @@ def planar_2r_closed_form(p, q, qd):
 
 
 def rigid_2r(q, qd):
-    """M(q), c(q, qd), g(q) of the 2R with the parameters P, MATH.md §1."""
+    """M(q), c(q, qd), g(q) of the 2R with the parameters P, docs/math.md §1.1."""
     return planar_2r_closed_form(P, q, qd)
 
 

@@ -1,4 +1,4 @@
-"""Analysis of the dynamic model: the lecture's inertial-coupling tables (and the parallelogram's
+"""Analysis of the dynamic model: the inertial-coupling tables of De Luca's lecture (docs/math.md, References) (and the parallelogram's
 decoupling condition), gravity structure, static balancing by counterweights, the bounds on the
 dynamic terms against closed forms and sampled states, and `robodyn inspect`."""
 
@@ -23,7 +23,7 @@ def table(cs):
             for i in range(n) for j in range(i, n)}
 
 
-# ---- inertial couplings: the lecture's first slide (MATH.md §1) ----
+# ---- inertial couplings: the lecture's first slide (docs/math.md §1.3) ----
 LECTURE_TABLES = {
     "cartesian": {(0, 0): "const", (0, 1): "0", (1, 1): "const"},
     "cartesian_skew": {(0, 0): "const", (0, 1): "const", (1, 1): "const"},

@@ -135,7 +135,7 @@ def test_inspect_urdf_with_a_locked_joint_and_a_tip(arm_urdf):
 def test_inspect_builtin_lecture_model():
     result = run("inspect", "planar_2r")
     assert result.returncode == 0 and result.stderr == "", result.stderr
-    # MATH.md's 2R with the lecture rods: a1 = 0.5, a2 = 0.125, a3 = 1/12, a4 = 0.75 g0, a5 = 0.25 g0
+    # the 2R of docs/math.md §1.1 with its default rods: a1 = 0.5, a2 = 0.125, a3 = 1/12, a4 = g0, a5 = 0.25 g0
     M = [[0.5 + 2 * 0.125, 1 / 12 + 0.125], [1 / 12 + 0.125, 1 / 12]]
     np.testing.assert_allclose(printed_matrix(result.stdout, "M(q) at home"), M, rtol=1e-5)
     np.testing.assert_allclose(printed_matrix(result.stdout, "g(q) at home"), [[1.25 * G0, 0.25 * G0]], rtol=1e-5)

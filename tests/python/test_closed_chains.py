@@ -1,4 +1,4 @@
-"""Closed kinematic chains (issue 8): the lecture's parallelogram arm as a tree with a linear
+"""Closed kinematic chains (issue 8): the parallelogram arm of De Luca's lecture (docs/math.md, References) as a tree with a linear
 coordinate map, and general loop-closure constraints (five-bar, four-bar) against hand-derived
 Lagrangians, the coordinate-map parallelogram and energy conservation in simulation."""
 

@@ -134,7 +134,7 @@ def test_against_pinocchio(pair, assert_close):
 
 
 def test_closed_form_2r(assert_close):
-    # MATH.md §1: S = a2 s2 [[-qd2, -(qd1 + qd2)], [qd1, 0]] is the Christoffel matrix of the 2R
+    # docs/math.md §1.1: S = a2 s2 [[-qd2, -(qd1 + qd2)], [qd1, 0]] is the Christoffel matrix of the 2R
     m1, m2, l1, l2 = 2.0, 1.0, 0.5, 0.5
     robot = rd.Robot(gravity=(0.0, -9.81, 0.0))
     rod = lambda m, l: np.diag([0.0, m * l * l / 12.0, m * l * l / 12.0])

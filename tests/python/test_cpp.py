@@ -64,7 +64,7 @@ def parse(output: str) -> dict:
 
 
 def planar_2r_mass_matrix(q2: float) -> np.ndarray:
-    """MATH.md §1 for the example's arm: uniform rods m = (2, 1) kg, l = (0.5, 0.5) m."""
+    """docs/math.md §1.1 for the example's arm: uniform rods m = (2, 1) kg, l = (0.5, 0.5) m."""
     m1, m2, l1, l2 = 2.0, 1.0, 0.5, 0.5
     d1, d2, I1, I2 = l1 / 2, l2 / 2, m1 * l1**2 / 12, m2 * l2**2 / 12
     a1 = I1 + m1 * d1**2 + I2 + m2 * d2**2 + m2 * l1**2

@@ -1,4 +1,4 @@
-"""Analytic derivatives of the dynamics and the linearization (MATH.md §4).
+"""Analytic derivatives of the dynamics and the linearization (docs/math.md §4.2-4.3).
 
 Oracles: Pinocchio's computeRNEADerivatives / computeABADerivatives /
 computeGeneralizedGravityDerivatives on seeded random trees (serial and branched, revolute,
@@ -167,7 +167,7 @@ def test_friction_slopes():
 
 def test_linearize_along_trajectory(random_robot_urdf, assert_close):
     """A(t), B(t) from one batch call against central differences of the state equation
-    xdot = (qd, FD(q, qd, u)) at u = ID(q_d, qd_d, qdd_d), and the formula of MATH.md §4."""
+    xdot = (qd, FD(q, qd, u)) at u = ID(q_d, qd_d, qdd_d), and the formula of docs/math.md §4.3."""
     for robot in (rd.Robot.from_urdf(random_robot_urdf(7, 2, True)), full_model(random_robot_urdf)):
         N, T = robot.dof, 4
         rng = np.random.default_rng(6)
@@ -194,7 +194,7 @@ def test_linearize_along_trajectory(random_robot_urdf, assert_close):
 
 
 def test_linearize_equilibrium(pair, assert_close):
-    """At (q_e, 0): A = [[0, I], [-M^-1 G, 0]], B = [[0], [M^-1]] (MATH.md §4)."""
+    """At (q_e, 0): A = [[0, I], [-M^-1 G, 0]], B = [[0], [M^-1]] (docs/math.md §4.3)."""
     N = pair.robot.dof
     for x in pair.states(2):
         A, B = pair.robot.linearize(x["q"])
@@ -205,7 +205,7 @@ def test_linearize_equilibrium(pair, assert_close):
 
 
 def test_linearization_terms_2r_closed_form(assert_close):
-    """G, C1, C2, D of the 2R by hand from MATH.md §1, and D = G + C1 + d(M qdd)/dq (the lecture)."""
+    """G, C1, C2, D of the 2R by hand from docs/math.md §1.1, and D = G + C1 + d(M qdd)/dq (De Luca's lecture (docs/math.md, References))."""
     robot = rd.models.planar_2r(**P)
     a2 = P["m2"] * P["l1"] * P["d2"]
     a4, a5 = P["g0"] * (P["m1"] * P["d1"] + P["m2"] * P["l1"]), P["g0"] * P["m2"] * P["d2"]
@@ -285,7 +285,7 @@ def test_elastic_equilibrium_analytic(assert_close):
 
 def test_single_elastic_joint_frequency():
     """One elastic joint without gravity: eigenvalues of A are 0, 0 (the rigid rotation) and
-    +-i omega with omega^2 = K (1/J + 1/B) (MATH.md §3)."""
+    +-i omega with omega^2 = K (1/J + 1/B) (docs/math.md §3)."""
     J, K, Bm = 0.8, 300.0, 0.5
     link = rd.Robot(gravity=(0.0, 0.0, 0.0))
     link.add_body("link", mass=1.0, com=(0.3, 0, 0), inertia=np.diag([0.4, 0.4, J - 0.09]))

@@ -1,4 +1,4 @@
-"""Elastic joints (MATH.md §3): the reduced and complete 2N-coordinate models, checked against the
+"""Elastic joints (docs/math.md §3): the reduced and complete 2N-coordinate models, checked against the
 hand Lagrangian of the planar 2R with motors on its joint axes, by the energy balance, the
 natural frequency of one joint, the stiff limit (the rigid model with B_m, or with exact rotors)
 and the static equilibria; then the API (batches, errors)."""
@@ -56,7 +56,7 @@ def test_2r_mass_matrix_is_the_hand_lagrangian(kind, assert_close):
         M2, _ = hand_elastic_2r(kind, x)
         assert_close(f"elastic 2R ({kind}): M (2N x 2N)", ej.model.mass_matrix(x[:4]), M2)
     if kind == "complete":
-        # the constant rotor-link coupling of the lecture family: m(q1, theta2) = I_m2 n_r2
+        # the constant rotor-link coupling of De Luca's lecture (docs/math.md, References): m(q1, theta2) = I_m2 n_r2
         assert ej.model.mass_matrix(x[:4])[0, 3] == pytest.approx(I_M[1] * N_R[1], rel=1e-12)
 
 

@@ -1,4 +1,4 @@
-"""Joint friction (MATH.md §2): the static laws against their formulas, dissipation, the LuGre
+"""Joint friction (docs/math.md §2): the static laws against their formulas, dissipation, the LuGre
 slider against the steady-state curve of Canudas de Wit et al. (1995), URDF <dynamics>,
 Karnopp-type stiction (a 1-dof block; coupled joints against an enumeration of stick/slip modes)
 and the errors of bad parameters. (The API in use: the docstring of test_motors.py.)

@@ -1,4 +1,4 @@
-"""Identities of the rigid model (MATH.md §1) that robodyn must satisfy on its own, checked on
+"""Identities of the rigid model (docs/math.md §1) that robodyn must satisfy on its own, checked on
 seeded random trees and on the Panda and UR5 arms."""
 
 import numpy as np

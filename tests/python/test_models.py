@@ -1,4 +1,4 @@
-"""Built-in models: the closed forms of MATH.md, an independent planar Lagrangian, the lecture's
+"""Built-in models: the closed forms of docs/math.md §1.1, an independent planar Lagrangian, De Luca's lecture's
 inertial-coupling structures (found by evaluating M at sampled q), the PUMA 560 against the
 Robotics Toolbox's published numbers and an independent DH Newton-Euler, the example-robot-data
 robots by name against Pinocchio's models of the same files, and bad inputs."""
@@ -20,7 +20,7 @@ def random_states(rng, n, count=5, scale=2.0):
     return [rng.uniform(-scale, scale, (3, n)) for _ in range(count)]
 
 
-# ---- planar 2R: the closed form of MATH.md ----
+# ---- planar 2R: the closed form of docs/math.md §1.1 ----
 def random_2r_parameters(rng):
     l1, l2 = rng.uniform(0.2, 1.5, 2)
     return dict(m1=rng.uniform(0.5, 5), m2=rng.uniform(0.5, 5), l1=l1, l2=l2, d1=rng.uniform(0, l1),

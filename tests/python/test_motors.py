@@ -1,4 +1,4 @@
-"""Motors behind gears and coupled transmissions (MATH.md §2). The API of motors and friction:
+"""Motors behind gears and coupled transmissions (docs/math.md §2). The API of motors and friction:
 
     import numpy as np
     import robodyn as rd
@@ -22,7 +22,7 @@
     print(robot.lugre_state_derivative(qd, z), robot.lugre_friction(qd, z))
 
 Oracles: Pinocchio with `armature` = diag(B_m) on the Panda and random URDFs; closed forms (one
-joint with a rotor, the 2R arm's m_11(q2)); the motor-side equation of MATH.md §2; B_m and the
+joint with a rotor, the 2R arm's m_11(q2)); the motor-side equation of docs/math.md §2; B_m and the
 torque map of a coupled transmission; forward ∘ inverse = identity with motors and friction.
 """
 
@@ -115,7 +115,7 @@ def test_single_revolute_joint_with_rotor():
 
 
 def planar_2r_coefficients(m1=2.0, m2=1.0, l1=0.5, l2=0.5):
-    """a1, a2, a3 of MATH.md's planar 2R with uniform thin rods (rd.models.planar_2r defaults)."""
+    """a1, a2, a3 of the planar 2R of docs/math.md §1.1 with uniform thin rods (rd.models.planar_2r defaults)."""
     d1, d2, I1, I2 = l1 / 2, l2 / 2, m1 * l1**2 / 12, m2 * l2**2 / 12
     return I1 + m1 * d1**2 + I2 + m2 * d2**2 + m2 * l1**2, m2 * l1 * d2, I2 + m2 * d2**2
 

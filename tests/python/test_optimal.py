@@ -1,5 +1,5 @@
 """Optimal point-to-point motion (robodyn.optimal): the closed forms of a 1-dof rotor
-(docs/optimal_motion.md), the properties an expert checks on the lecture's 2R (bang-bang minimum
+(docs/optimal_motion.md), the properties an expert checks on the 2R of De Luca's lecture (docs/math.md, References) (bang-bang minimum
 time below the scaled cubic, minimum energy below the cubic), the exact Jacobian of the
 transcription, and the errors."""
 

@@ -1,4 +1,4 @@
-"""Exact rotor bodies (MATH.md §2): rotor i carried by link i-1, spinning n_r,i qd_i about joint
+"""Exact rotor bodies (docs/math.md §2): rotor i carried by link i-1, spinning n_r,i qd_i about joint
 axis i. Its kinetic energy is that of the rotor welded to link i-1 plus the spin B_m = diag(I_m n_r^2)
 plus the coupling qd^T (S + S^T) qd / 2, S_ji = I_m,i n_r,i z_i . z_j for every joint j before i. Checked
 against the hand model of the planar 2R, against the same arm with welded rotors, by the

@@ -1,4 +1,4 @@
-"""The symbolic Euler-Lagrange model: MATH.md's closed form of the 2R, the Christoffel
+"""The symbolic Euler-Lagrange model: the closed form of the 2R (docs/math.md §1.1), the Christoffel
 properties, and agreement with the numeric core (M, c, g, S) on the 2R, 3R, PR and Cartesian
 robots."""
 

@@ -1,4 +1,4 @@
-"""Task space (MATH.md §4): Jdot qd and Jdot of frame origins against Pinocchio (seeded random
+"""Task space (docs/math.md §4.4): Jdot qd and Jdot of frame origins against Pinocchio (seeded random
 trees, the Panda) and central differences of J; the task-space identities (joint torques from
 task forces, the operational-space equation under forward dynamics, dynamic consistency of Jbar
 and the null-space projector, Lambda = M_p for a square J), the damped variant and the errors at

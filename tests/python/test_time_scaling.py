@@ -1,4 +1,4 @@
-"""Uniform time scaling (MATH.md §4): the law tau_s = (tau - g)/k^2 + g against the inverse
+"""Uniform time scaling (docs/math.md §4.5): the law tau_s = (tau - g)/k^2 + g against the inverse
 dynamics of the scaled trajectory itself, and the minimum factor on hand-made cases."""
 
 import numpy as np
@@ -15,7 +15,7 @@ def relative_error(a, b):
 
 
 def robots():
-    """The lecture's 2R, the same with motors (B_m scales like M), and the PUMA 560."""
+    """The 2R of De Luca's lecture (docs/math.md, References), the same with motors (B_m scales like M), and the PUMA 560."""
     motors = rd.models.planar_2r()
     motors.set_motors(rotor_inertia=[2e-4, 1e-4], gear_ratio=[100, 80])
     return [rd.models.planar_2r(), motors, rd.models.puma560()]

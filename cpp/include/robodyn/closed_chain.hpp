@@ -1,4 +1,4 @@
-// Closed kinematic chains whose loops do not close under a linear coordinate map (DESIGN.md
+// Closed kinematic chains whose loops do not close under a linear coordinate map (docs/design.md
 // §3): a kinematic tree (the mechanism with each loop cut open at one joint) plus loop-closure
 // constraints phi(q) = 0 between pairs of frames, and the actuated coordinates q_a that are
 // the mechanism's independent coordinates. docs/closed_chains.md derives the formulas.

@@ -1,4 +1,4 @@
-// The Coriolis matrix S(q, qd) of the Christoffel symbols and the derivative of M (MATH.md §1).
+// The Coriolis matrix S(q, qd) of the Christoffel symbols and the derivative of M (docs/math.md §1).
 #pragma once
 
 #include "robodyn/kinematics.hpp"

@@ -1,4 +1,4 @@
-// First-order derivatives of the dynamics and the linearization of MATH.md §4: dtau/dq and
+// First-order derivatives of the dynamics and the linearization of docs/math.md §4: dtau/dq and
 // dtau/dqd of the inverse dynamics by the recursion of Carpentier & Mansard ("Analytical
 // derivatives of rigid body dynamics algorithms", RSS 2018), the gravity Jacobian G = dg/dq,
 // the derivatives of forward dynamics, and A, B of the linearized state equation.
@@ -39,7 +39,7 @@ InverseDynamicsDerivatives rnea_derivatives(const Model& model, Data& data, cons
 /// qdd = 0). O(N * depth).
 const MatrixXd& gravity_jacobian(const Model& model, Data& data, const ConstVectorRef& q);
 
-/// dc/dq (C1 of the lecture) and dc/dqd (N x N) of the Coriolis and centrifugal vector c(q, qd)
+/// dc/dq (C1 of the linearization, docs/math.md §4.3) and dc/dqd (N x N) of the Coriolis and centrifugal vector c(q, qd)
 /// (rigid-body terms, gravity and friction off), into data.dc_dq and data.dc_dqd. O(N * depth).
 InverseDynamicsDerivatives coriolis_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
                                                 const ConstVectorRef& qd);
@@ -51,7 +51,7 @@ InverseDynamicsDerivatives coriolis_derivatives(const Model& model, Data& data, 
 ForwardDynamicsDerivatives forward_dynamics_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
                                                         const ConstVectorRef& qd, const ConstVectorRef& tau);
 
-/// The linearization of M(q) qdd + c + g + tau_f = u along (q, qd, qdd) (MATH.md §4):
+/// The linearization of M(q) qdd + c + g + tau_f = u along (q, qd, qdd) (docs/math.md §4.3):
 /// M dqdd + C2 dqd + D dq = du with D = dtau/dq, C2 = dtau/dqd, hence
 /// A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]]. At an equilibrium (q_e, 0, 0) D = G and,
 /// without friction, C2 = 0. O(N^3). Throws std::domain_error when M is not positive definite.

@@ -1,4 +1,4 @@
-// Robots with elastic joints (MATH.md §3): N links driven by N motors through springs, with
+// Robots with elastic joints (docs/math.md §3): N links driven by N motors through springs, with
 // 2N coordinates (q, theta) (theta: motor positions after the reduction gears) and the state
 // x = [q, theta, qd, thetad] (4N).
 #pragma once

@@ -1,4 +1,4 @@
-// Joint friction (MATH.md §2): viscous, Coulomb (by direction, optionally smooth), Stribeck,
+// Joint friction (docs/math.md §2): viscous, Coulomb (by direction, optionally smooth), Stribeck,
 // and the LuGre model with one internal state per joint.
 #pragma once
 

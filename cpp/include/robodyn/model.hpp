@@ -45,7 +45,7 @@ struct BodyInertia {
   Matrix3d inertia = Matrix3d::Zero();
 };
 
-/// Friction torque at one joint, opposing the joint velocity v (MATH.md §2).
+/// Friction torque at one joint, opposing the joint velocity v (docs/math.md §2).
 /// Static kind: F_V v + (F_C + (F_S - F_C) exp(-|v / v_s|^delta)) s(v), with F_C = F_C+ for
 /// v > 0 and F_C- for v < 0, s = sgn, or tanh(v / epsilon) when `smoothing` epsilon > 0; the
 /// Stribeck term is absent while `breakaway` F_S is 0. LuGre kind (one internal state z):
@@ -99,7 +99,7 @@ struct CrbaBody {
 /// places the body frame the user defined (URDF link frame, DH frame, ...) in it.
 ///
 /// The robot's N independent coordinates q map to the tree's joint coordinates through a
-/// constant coordinate map q_tree = T q + q_0 (DESIGN.md §3; none: T = I). Motors add the
+/// constant coordinate map q_tree = T q + q_0 (docs/design.md §3; none: T = I). Motors add the
 /// reflected inertia B_m = Gamma^T diag(I_m) Gamma (theta_m = Gamma q) and joint friction
 /// acts on q: every algorithm evaluates the whole model, tau = T^T tau_tree + B_m qdd + tau_f.
 class Model {

@@ -1,4 +1,4 @@
-// The rigid model in generalized-momentum state form (MATH.md §1).
+// The rigid model in generalized-momentum state form (docs/math.md §1).
 #pragma once
 
 #include "robodyn/kinematics.hpp"

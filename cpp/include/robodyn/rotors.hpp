@@ -1,4 +1,4 @@
-// Motor rotors as bodies of their own (MATH.md §2, DESIGN.md §3): the exact rotor kinetic
+// Motor rotors as bodies of their own (docs/math.md §2, docs/design.md §3): the exact rotor kinetic
 // energy, gyroscopic coupling included, where B_m = diag(I_m n_r^2) keeps only the spin.
 #pragma once
 

@@ -5,7 +5,7 @@
 
 namespace robodyn {
 
-/// qdd = (M + B_m)^-1 (tau - c - g - tau_f) with Karnopp-type stiction (MATH.md §2). A
+/// qdd = (M + B_m)^-1 (tau - c - g - tau_f) with Karnopp-type stiction (docs/math.md §2). A
 /// coordinate with friction whose speed |qd_i| is below `velocity_threshold` is at rest: it
 /// stays stuck (qdd_i = 0) while the friction that holds it lies within its break-away levels
 /// [-F_S-, F_S+] (the breakaway level F_S when set, else the Coulomb level of each direction);

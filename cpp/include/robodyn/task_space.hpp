@@ -1,5 +1,5 @@
 // The time derivative of a frame Jacobian: the classical acceleration bias Jdot(q, qd) qd of a
-// frame origin, and Jdot itself, in the convention of jacobian() (MATH.md §4, task space).
+// frame origin, and Jdot itself, in the convention of jacobian() (docs/math.md §4.4).
 #pragma once
 
 #include "robodyn/kinematics.hpp"
