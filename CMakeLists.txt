@@ -52,6 +52,7 @@ add_library(robodyn SHARED
   cpp/src/trig.cpp
   cpp/src/model.cpp
   cpp/src/data.cpp
+  cpp/src/crba_frames.cpp
   cpp/src/kinematics.cpp
   cpp/src/rnea.cpp
   cpp/src/crba.cpp
@@ -64,6 +65,7 @@ add_library(robodyn SHARED
   cpp/src/momentum.cpp
   cpp/src/integrators.cpp
   cpp/src/controllers.cpp
+  cpp/src/simulate.cpp
   cpp/src/coriolis.cpp
   cpp/src/regressor.cpp
   cpp/src/closed_chain.cpp
@@ -72,6 +74,7 @@ add_library(robodyn SHARED
   cpp/src/dh.cpp
   cpp/src/urdf.cpp
   cpp/src/urdf_export.cpp
+  cpp/src/serialization.cpp
 )
 add_library(robodyn::robodyn ALIAS robodyn)
 target_include_directories(robodyn PUBLIC

@@ -17,12 +17,15 @@ namespace robodyn::detail {
 void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                  const ConstVectorRef& tau, int nbodies);
 
-/// crba into data.M, placing the joints in data.X_up as well (for nonlinear_effects_placed).
-void crba_placed(const Model& model, Data& data, const ConstVectorRef& q);
+/// forward_dynamics' stages (data.hpp says which fields each writes):
+/// 1. every joint at q: data.sin_q, data.cos_q and data.X_up;
+void place_joints(const Model& model, Data& data, const ConstVectorRef& q);
+/// 2. M(q) + B_m into data.M by CRBA, from the sines and cosines of place_joints;
+void crba_of_placed(const Model& model, Data& data, const ConstVectorRef& q);
+/// 3. the nonlinear effects c + g into data.nle, on the joints of place_joints.
+void nonlinear_effects_of_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd);
 
-/// nonlinear_effects into data.nle with the joint transforms data.X_up of the same q already in
-/// place (crba_placed just ran): the joints are not placed again.
-void nonlinear_effects_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd);
+
 
 /// M = L^T D L on a tree (model.is_tree()): L unit lower triangular with L_ki != 0 only where i
 /// is an ancestor of k, so no fill-in (RBDA §6.5, LTDL). data.M_ldl holds L^T in its strict upper

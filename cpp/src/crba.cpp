@@ -5,13 +5,12 @@
 #include "joint.hpp"
 #include "trig.hpp"
 
-#include <tuple>
-#include <utility>
+#include <stdexcept>
 
 namespace robodyn {
 namespace {
 
-// A split placement X = (R_z(t)^T R_x(alpha), r) (Model::crba_body) acts through two plane turns:
+// A split placement X = (R_z(t)^T R_x(alpha), r) (detail::CrbaFrame) acts through two plane turns:
 // turned<i, j, k> turns by (c, s) in the plane of axes i, j (k the third axis)
 template <int i, int j, int k>
 Vector3d turned(const Vector3d& v, double c, double s) {
@@ -39,30 +38,12 @@ Matrix3d turned(const Matrix3d& S, double c, double s, double c2, double s2) {
 }
 
 // E^T v = R_x(alpha)^T R_z(t) v, the parent's axes from the child's
-Vector3d to_parent_axes(const CrbaBody& b, const Eigen::Vector2d& t, const Vector3d& v) {
+Vector3d to_parent_axes(const detail::CrbaFrame& b, const Eigen::Vector2d& t, const Vector3d& v) {
   return turned<1, 2, 0>(turned<0, 1, 2>(v, t.x(), t.y()), b.c_alpha, -b.s_alpha);
 }
 
-// X^T F for a split placement: both halves to the parent's axes, then n += r x f
-Vector6d split_apply_transpose(const CrbaBody& b, const Eigen::Vector2d& t, const Vector6d& F) {
-  const Vector3d f = to_parent_axes(b, t, F.tail<3>());
-  Vector6d out;
-  out.head<3>() = to_parent_axes(b, t, F.head<3>()) + b.X_tree.r.cross(f);
-  out.tail<3>() = f;
-  return out;
-}
-
-// parent += X^T Y X for a split placement: Y turned about z, then about x, then moved by r
-void split_add_transformed(Inertia& parent, const Inertia& Y, const CrbaBody& b, const Eigen::Vector2d& t) {
-  const double c = t.x(), s = t.y();
-  const Matrix3d I_z = turned<0, 1, 2>(Y.I, c, s, (c - s) * (c + s), 2.0 * c * s);
-  const Inertia Z{Y.m, to_parent_axes(b, t, Y.h),
-                  turned<1, 2, 0>(I_z, b.c_alpha, -b.s_alpha, b.c_2alpha, -b.s_2alpha)};
-  detail::add_shifted(parent, Z, b.X_tree.r);
-}
-
-// S_p^T X^T F, the component of the force F carried to the parent's axes that joint p
-// carries (k = 2: revolute, k = 5: prismatic), without the rest of X^T F
+// S_p^T X^T F for a general placement X: the component of the force F carried to the parent's
+// axes that joint p carries (k = 2: revolute, k = 5: prismatic), without the rest of X^T F
 double transposed_component(const Transform& X, const Vector6d& F, int k) {
   const Matrix3d& E = X.E;
   const Vector3d f = F.tail<3>();
@@ -70,58 +51,82 @@ double transposed_component(const Transform& X, const Vector6d& F, int k) {
   return E.col(2).dot(F.head<3>()) + X.r.x() * E.col(1).dot(f) - X.r.y() * E.col(0).dot(f);
 }
 
-// the same for a split placement
-double split_transposed_component(const CrbaBody& b, const Eigen::Vector2d& t, const Vector6d& F, int k) {
-  const Vector3d f = to_parent_axes(b, t, F.tail<3>());
-  if (k == 5) return f.z();
-  const double n_y = t.y() * F[0] + t.x() * F[1];  // y of R_z(t) n
-  const Vector3d& r = b.X_tree.r;
-  return -b.s_alpha * n_y + b.c_alpha * F[2] + r.x() * f.y() - r.y() * f.x();
-}
-
 // S_k^T F for a joint of axis index k
 double component(const Vector6d& F, int k) { return k == 2 ? F[2] : F[5]; }
 
-// the turn (cos, sin) of split joint i: q_i + theta_i
-Eigen::Vector2d turn(const Data& data, int i) { return {data.crba_cos[i], data.crba_sin[i]}; }
+// ^i X_parent(i) at q between CRBA's frames: a split placement (R_z(q + theta)^T R_x(alpha), r)
+// acts by two plane turns and a shift, a general one as a Transform
+class Placement {
+ public:
+  Placement(const Data& data, int i)
+      : b_(data.crba_frame[i]), X_(data.X_crba[i]), t_(data.crba_cos[i], data.crba_sin[i]) {}
 
-// the joints at q in the frames of Model::crba_body; with `place`, data.X_up as well
-void place_joints(const Model& model, Data& data, const double* q, bool place) {
-  const int n = model.nbodies();
-  detail::sin_cos(q, data.crba_sin.data(), data.crba_cos.data(), n);
-  for (int i = 0; i < n; ++i) {
-    const CrbaBody& b = model.crba_body[i];
-    double& c = data.crba_cos[i];
-    double& s = data.crba_sin[i];
+  // parent += X^T Y X: Y turned about z, then about x, then moved by r
+  void add_congruence(Inertia& parent, const Inertia& Y) const {
+    if (!b_.split) {
+      parent.add_transformed(Y, X_);
+      return;
+    }
+    const double c = t_.x(), s = t_.y();
+    const Matrix3d I_z = turned<0, 1, 2>(Y.I, c, s, (c - s) * (c + s), 2.0 * c * s);
+    const Inertia Z{Y.m, to_parent_axes(b_, t_, Y.h),
+                    turned<1, 2, 0>(I_z, b_.c_alpha, -b_.s_alpha, b_.c_2alpha, -b_.s_2alpha)};
+    detail::add_shifted(parent, Z, b_.X_tree.r);
+  }
+
+  // X^T F: both halves to the parent's axes, then n += r x f
+  Vector6d apply_transpose(const Vector6d& F) const {
+    if (!b_.split) return X_.apply_transpose(F);
+    const Vector3d f = to_parent_axes(b_, t_, F.tail<3>());
+    Vector6d out;
+    out.head<3>() = to_parent_axes(b_, t_, F.head<3>()) + b_.X_tree.r.cross(f);
+    out.tail<3>() = f;
+    return out;
+  }
+
+  // S_p^T X^T F for the parent's joint of axis index k, without the rest of X^T F
+  double transposed_component(const Vector6d& F, int k) const {
+    if (!b_.split) return ::robodyn::transposed_component(X_, F, k);
+    const Vector3d f = to_parent_axes(b_, t_, F.tail<3>());
+    if (k == 5) return f.z();
+    const double n_y = t_.y() * F[0] + t_.x() * F[1];  // y of R_z(t) n
+    const Vector3d& r = b_.X_tree.r;
+    return -b_.s_alpha * n_y + b_.c_alpha * F[2] + r.x() * f.y() - r.y() * f.x();
+  }
+
+ private:
+  const detail::CrbaFrame& b_;
+  const Transform& X_;
+  const Eigen::Vector2d t_;
+};
+
+// CRBA's frames at q from the joints' sines and cosines (data.sin_q, data.cos_q): the placement
+// of each general body, the turn by q_i + theta_i of each split one (by the angle sum)
+void place_crba_frames(const Model& model, Data& data, const double* q) {
+  for (int i = 0; i < model.nbodies(); ++i) {
+    const detail::CrbaFrame& b = data.crba_frame[i];
+    const double c = data.cos_q[i], s = data.sin_q[i];
     if (model.joint_type[i] == JointType::Prismatic) {
       data.X_crba[i] = detail::slid_along_z(b.X_tree, q[i]);
-      if (place) data.X_up[i] = detail::slid_along_z(model.X_tree[i], q[i]);
+    } else if (b.split) {
+      data.crba_cos[i] = c * b.c_theta - s * b.s_theta;
+      data.crba_sin[i] = s * b.c_theta + c * b.s_theta;
     } else {
-      if (place) data.X_up[i] = detail::turned_about_z(model.X_tree[i], c, s);
-      if (b.split)  // the turn by q_i + theta_i, by the angle sum
-        std::tie(c, s) = std::pair(c * b.c_theta - s * b.s_theta, s * b.c_theta + c * b.s_theta);
-      else
-        data.X_crba[i] = detail::turned_about_z(b.X_tree, c, s);
+      data.X_crba[i] = detail::turned_about_z(b.X_tree, c, s);
     }
     data.Ic[i] = b.I;
   }
 }
 
-// the tree's joint-space inertia matrix into M (tree_dof x tree_dof), RBDA Table 6.2
-void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M, bool place) {
+// the tree's joint-space inertia matrix into M (tree_dof x tree_dof), RBDA Table 6.2, with CRBA's
+// frames placed at q
+void tree_crba(const Model& model, Data& data, MatrixXd& M) {
   const int n = model.nbodies();
   M.setZero();  // entries of bodies on different branches stay zero
-  place_joints(model, data, q, place);
   for (int i = n - 1; i >= 0; --i) {
     // composite inertia of the subtree rooted at i, handed to the parent
     const int p = model.parent[i];
-    const CrbaBody& b = model.crba_body[i];
-    if (p >= 0) {
-      if (b.split)
-        split_add_transformed(data.Ic[p], data.Ic[i], b, turn(data, i));
-      else
-        data.Ic[p].add_transformed(data.Ic[i], data.X_crba[i]);
-    }
+    if (p >= 0) Placement(data, i).add_congruence(data.Ic[p], data.Ic[i]);
     // F = Ic_i S_i, carried down the path to the base: M_ij = S_j^T F; the last step, into a
     // root body j, computes S_j^T X^T F alone
     const int k = detail::axis_index(model.joint_type[i]);
@@ -130,29 +135,39 @@ void tree_crba(const Model& model, Data& data, const double* q, MatrixXd& M, boo
     for (int j = i; model.parent[j] >= 0;) {
       const int pj = model.parent[j];
       const int kp = detail::axis_index(model.joint_type[pj]);
-      const CrbaBody& bj = model.crba_body[j];
+      const Placement X(data, j);
       if (model.parent[pj] < 0) {
-        M(i, pj) = M(pj, i) = bj.split ? split_transposed_component(bj, turn(data, j), F, kp)
-                                       : transposed_component(data.X_crba[j], F, kp);
+        M(i, pj) = M(pj, i) = X.transposed_component(F, kp);
         break;
       }
-      F = bj.split ? split_apply_transpose(bj, turn(data, j), F) : data.X_crba[j].apply_transpose(F);
+      F = X.apply_transpose(F);
       M(i, pj) = M(pj, i) = component(F, kp);
       j = pj;
     }
   }
 }
 
-void crba_(const Model& model, Data& data, const ConstVectorRef& q, bool place) {
-  detail::check_size(model, q, "q");
-  const detail::TreeState s = detail::to_tree(model, data, q, nullptr, nullptr);
+void check_model(const Model& model, const Data& data) {
+#ifndef NDEBUG
+  if (data.model_fingerprint != detail::fingerprint(model))
+    throw std::logic_error("Data was built for another model, or the model changed since: build Data(model) again");
+#else
+  (void)model;
+  (void)data;
+#endif
+}
+
+// M + B_m in the coordinates q from the joints' sines and cosines at the tree's q_tree
+void mass_matrix(const Model& model, Data& data, const double* q_tree) {
+  check_model(model, data);
+  place_crba_frames(model, data, q_tree);
   if (model.has_coordinate_map()) {
     // M = T^T M_tree T
-    tree_crba(model, data, s.q, data.M_tree, place);
+    tree_crba(model, data, data.M_tree);
     data.MT.noalias() = data.M_tree * model.T;
     data.M.noalias() = model.T.transpose() * data.MT;
   } else {
-    tree_crba(model, data, s.q, data.M, place);
+    tree_crba(model, data, data.M);
   }
   if (model.has_motors()) data.M += model.B_m;
 }
@@ -160,13 +175,28 @@ void crba_(const Model& model, Data& data, const ConstVectorRef& q, bool place) 
 }  // namespace
 
 const MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q) {
-  crba_(model, data, q, false);
+  detail::check_size(model, q, "q");
+  const double* q_tree = detail::to_tree(model, data, q, nullptr, nullptr).q;
+  detail::sin_cos(q_tree, data.sin_q.data(), data.cos_q.data(), model.nbodies());
+  mass_matrix(model, data, q_tree);
   return data.M;
 }
 
 namespace detail {
 
-void crba_placed(const Model& model, Data& data, const ConstVectorRef& q) { crba_(model, data, q, true); }
+void place_joints(const Model& model, Data& data, const ConstVectorRef& q) {
+  check_size(model, q, "q");
+  const double* q_tree = to_tree(model, data, q, nullptr, nullptr).q;
+  sin_cos(q_tree, data.sin_q.data(), data.cos_q.data(), model.nbodies());
+  for (int i = 0; i < model.nbodies(); ++i)
+    data.X_up[i] = model.joint_type[i] == JointType::Prismatic
+                       ? slid_along_z(model.X_tree[i], q_tree[i])
+                       : turned_about_z(model.X_tree[i], data.cos_q[i], data.sin_q[i]);
+}
+
+void crba_of_placed(const Model& model, Data& data, const ConstVectorRef& q) {
+  mass_matrix(model, data, to_tree(model, data, q, nullptr, nullptr).q);
+}
 
 }  // namespace detail
 

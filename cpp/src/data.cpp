@@ -5,6 +5,10 @@ namespace robodyn {
 Data::Data(const Model& model) {
   const int n = model.nbodies();
   const int N = model.dof();
+  crba_frame = detail::crba_frames(model);
+  model_fingerprint = detail::fingerprint(model);
+  sin_q = VectorXd::Zero(n);
+  cos_q = VectorXd::Ones(n);
   X_up.resize(n);
   oR.assign(n, Matrix3d::Identity());
   op.assign(n, Vector3d::Zero());

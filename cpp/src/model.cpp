@@ -45,19 +45,6 @@ Matrix3d rotation_z_to(const Vector3d& a) {
   return R;
 }
 
-// The turn by angle (cos, sin) = t about the z axis: its axes in the unturned coordinates
-Matrix3d rotation_z(const Eigen::Vector2d& t) {
-  Matrix3d R;
-  R << t.x(), -t.y(), 0.0, t.y(), t.x(), 0.0, 0.0, 0.0, 1.0;
-  return R;
-}
-
-Matrix3d rotation_x(double c, double s) {
-  Matrix3d R;
-  R << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
-  return R;
-}
-
 }  // namespace
 
 void validate_inertia_values(const std::string& body, const BodyInertia& in) {
@@ -177,46 +164,7 @@ int Model::add_body(const std::string& name, const std::string& parent_name, con
   const int body = nbodies() - 1;
   frames.push_back(Frame{name, body, Placement{}});
   end_effector = static_cast<int>(frames.size()) - 1;
-  update_crba_bodies();
   return body;
-}
-
-void Model::update_crba_bodies() {
-  const int n = nbodies();
-  // each parent turns about its z axis so that its first child's placement E0 = E R_z(phi) has
-  // E0(2, 0) = 0, i.e. E0 = R_z(a) R_x(alpha)
-  std::vector<Eigen::Vector2d> turn(n, Eigen::Vector2d(1.0, 0.0));
-  std::vector<int> first_child(n, -1);
-  for (int c = 0; c < n; ++c) {
-    const int p = parent[c];
-    if (p < 0 || first_child[p] >= 0) continue;
-    first_child[p] = c;
-    const Matrix3d& E = X_tree[c].E;
-    const double norm = std::hypot(E(2, 0), E(2, 1));
-    if (norm > 0.0) turn[p] = Eigen::Vector2d(E(2, 1), -E(2, 0)) / norm;
-  }
-  crba_body.assign(n, CrbaBody{});
-  for (int c = 0; c < n; ++c) {
-    const int p = parent[c];
-    const Matrix3d R_p = p < 0 ? Matrix3d::Identity() : rotation_z(turn[p]), R_c = rotation_z(turn[c]);
-    const Matrix3d E0 = X_tree[c].E * R_p;  // from the parent's turned axes to body c's own
-    CrbaBody& b = crba_body[c];
-    b.X_tree = Transform{R_c.transpose() * E0, R_p.transpose() * X_tree[c].r};
-    b.I = I[c].transformed_by_transpose(Transform{R_c, Vector3d::Zero()});
-    b.split = joint_type[c] == JointType::Revolute && (p < 0 ? E0(2, 0) == 0.0 : first_child[p] == c);
-    if (!b.split) continue;
-    const double a = std::atan2(E0(1, 0), E0(0, 0)), alpha = std::atan2(E0(2, 1), E0(2, 2));
-    const double theta = std::atan2(turn[c].y(), turn[c].x()) - a;
-    b.c_theta = std::cos(theta);
-    b.s_theta = std::sin(theta);
-    b.c_alpha = std::cos(alpha);
-    b.s_alpha = std::sin(alpha);
-    b.c_2alpha = std::cos(2.0 * alpha);
-    b.s_2alpha = std::sin(2.0 * alpha);
-    // the placement these parameters define, for the general code
-    b.X_tree.E = rotation_z(Eigen::Vector2d(b.c_theta, b.s_theta)).transpose() *
-                 rotation_x(b.c_alpha, b.s_alpha);
-  }
 }
 
 bool Model::is_tree() const {
@@ -297,7 +245,6 @@ int Model::add_fixed_body(const std::string& name, const std::string& parent_nam
       throw;
     }
     I[body] = merged;
-    update_crba_bodies();
   }
   return id;
 }

@@ -7,11 +7,22 @@
 namespace robodyn {
 namespace {
 
+// Where Newton-Euler takes the joint transforms: placed by its own forward pass, or already in
+// data.X_up (detail::place_joints)
+struct PlaceJoints {
+  const Transform& operator()(const Model& model, Data& data, int i, double q) const {
+    return data.X_up[i] = detail::joint_transform(model, i, q);
+  }
+};
+struct JointsPlaced {
+  const Transform& operator()(const Model&, const Data& data, int i, double) const { return data.X_up[i]; }
+};
+
 // Newton-Euler passes over the tree writing joint forces into `tau` (RBDA Table 5.1). A null
-// qd or qdd stands for zero; `with_gravity` gives the base the acceleration -g; `placed`: the
-// joint transforms X_up of s.q are already in data.
+// qd or qdd stands for zero; `with_gravity` gives the base the acceleration -g.
+template <typename Placement>
 void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bool with_gravity, VectorXd& tau,
-                  bool placed = false) {
+                  Placement place) {
   const Vector6d a0 = with_gravity ? detail::base_acceleration(model) : Vector6d::Zero();
   const double* qd = s.qd;
   const double* qdd = s.qdd;
@@ -19,7 +30,7 @@ void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bo
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]);
-    const Transform& X = placed ? data.X_up[i] : (data.X_up[i] = detail::joint_transform(model, i, s.q[i]));
+    const Transform& X = place(model, data, i, s.q[i]);
     Vector6d& v = data.v[i];
     Vector6d& a = data.a[i];
     if (p < 0) {
@@ -74,14 +85,15 @@ void tree_gravity(const Model& model, Data& data, const double* q, VectorXd& g) 
 }
 
 // T^T tau_tree(q, qd, qdd) into `out` (N): the rigid-body terms in the coordinates q
+template <typename Placement = PlaceJoints>
 void rigid_forces(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
-                  bool with_gravity, VectorXd& out, bool placed = false) {
+                  bool with_gravity, VectorXd& out, Placement place = {}) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
   if (!model.has_coordinate_map()) {
-    newton_euler(model, data, s, with_gravity, out, placed);
+    newton_euler(model, data, s, with_gravity, out, place);
     return;
   }
-  newton_euler(model, data, s, with_gravity, data.tau_tree, placed);
+  newton_euler(model, data, s, with_gravity, data.tau_tree, place);
   out.noalias() = model.T.transpose() * data.tau_tree;
 }
 
@@ -127,9 +139,9 @@ const VectorXd& nonlinear_effects(const Model& model, Data& data, const ConstVec
 
 namespace detail {
 
-void nonlinear_effects_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
+void nonlinear_effects_of_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
   check_size(model, qd, "qd");
-  rigid_forces(model, data, q, qd.data(), nullptr, true, data.nle, true);
+  rigid_forces(model, data, q, qd.data(), nullptr, true, data.nle, JointsPlaced{});
 }
 
 }  // namespace detail

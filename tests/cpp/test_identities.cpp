@@ -1,5 +1,7 @@
 // Identities between the algorithms on seeded random trees (serial and branched, N = 1..30,
 // mixed revolute/prismatic joints, random axes, placements and inertias).
+#include <stdexcept>
+
 #include <Eigen/Eigenvalues>
 
 #include "check.hpp"
@@ -139,22 +141,42 @@ void check_mapped(int N_tree) {
   check_momentum_form(model, data, q, qd, tau);
 }
 
-// CRBA's turned frames (Model::crba_body): the split placements give the M of the general ones,
-// at q and at large angles; forward_dynamics' CRBA (joints placed by the angle sum) agrees
+// CRBA's own frames (detail::CrbaFrame, built by Data): the M of both kinds of placement, split
+// and general, agrees with the columns of RNEA at q and at large angles; forward_dynamics' CRBA
+// (joints placed by the angle sum) agrees with its nonlinear effects
 int split_bodies = 0, general_bodies = 0;
 
 void check_crba_frames(const Model& model, Data& data, const VectorXd& q, const VectorXd& qd, const VectorXd& tau) {
-  Model general = model;
-  for (CrbaBody& b : general.crba_body) {
-    (b.split ? split_bodies : general_bodies) += 1;
-    b.split = false;
+  for (const detail::CrbaFrame& b : data.crba_frame) (b.split ? split_bodies : general_bodies) += 1;
+  const int N = model.dof();
+  for (const VectorXd& x : {q, VectorXd(q + VectorXd::Constant(N, 1e4))}) {
+    const VectorXd g = gravity_torque(model, data, x);
+    MatrixXd M_rnea(N, N);
+    for (int i = 0; i < N; ++i) M_rnea.col(i) = rnea(model, data, x, VectorXd::Zero(N), VectorXd::Unit(N, i)) - g;
+    CHECK_NEAR(crba(model, data, x), M_rnea, tol);
   }
-  Data general_data(general);
-  for (const VectorXd& x : {q, VectorXd(q + VectorXd::Constant(q.size(), 1e4))})
-    CHECK_NEAR(crba(model, data, x), crba(general, general_data, x), 1e-12);
   const MatrixXd M = crba(model, data, q);
   const VectorXd qdd = forward_dynamics(model, data, q, qd, tau);
   CHECK_NEAR(M * qdd + nonlinear_effects(model, data, q, qd), tau, tol);
+}
+
+// A Data belongs to the model as it was when the Data was built: debug builds of the library
+// refuse a model edited afterwards (its fingerprint differs), release builds do not check
+void check_fingerprint() {
+  Model model = random_tree(4, true, 7);
+  Data data(model);
+  const VectorXd q = VectorXd::Constant(4, 0.3);
+  crba(model, data, q);  // the model it was built for
+  model.I[2].m *= 2.0;
+  bool refused = false;
+  try {
+    crba(model, data, q);
+  } catch (const std::logic_error&) {
+    refused = true;
+  }
+  CHECK(refused == detail::checks_model_fingerprint());
+  Data rebuilt(model);  // a new Data for the edited model
+  check_crba_frames(model, rebuilt, q, q, q);
 }
 
 void check_tree(int N, bool branched) {
@@ -179,10 +201,12 @@ void check_tree(int N, bool branched) {
 
 int main() {
   for (int N = 1; N <= 30; ++N) {
-    check_tree(N, false);
-    check_tree(N, true);
-    check_mapped(N);
+    const std::string n = std::to_string(N);
+    run("serial chain N = " + n, [N] { check_tree(N, false); });
+    run("branched tree N = " + n, [N] { check_tree(N, true); });
+    run("mapped tree N = " + n, [N] { check_mapped(N); });
   }
-  CHECK(split_bodies > 0 && general_bodies > 0);  // both kinds of placement met
+  run("both kinds of CRBA placement met", [] { CHECK(split_bodies > 0 && general_bodies > 0); });
+  RUN(check_fingerprint);
   return exit_code();
 }

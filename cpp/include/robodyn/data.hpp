@@ -1,6 +1,7 @@
 // The workspace of one thread: every buffer any algorithm needs, allocated once.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -16,12 +17,54 @@ using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 /// qdd = 0 by the friction it needs), or breaking away from rest in either direction.
 enum class Stick : signed char { Moving, Stuck, SlipPositive, SlipNegative };
 
+namespace detail {
+
+/// Body i as CRBA sees it, in a frame of CRBA's own: the internal frame turned about its z axis
+/// (the joint axis) by the angle that leaves the placement of its first child one turn about z
+/// and one about x. For a revolute joint that is the first child of its parent (or a root placed
+/// so), `split` holds and ^i X_parent(i)(q) = (R_z(q + theta)^T R_x(alpha), r), r = X_tree.r,
+/// cheaper to apply than a general transform (a modified-DH placement). M does not depend on
+/// the body frames. Built from the model by Data(model) (crba_frames, cpp/src/crba_frames.cpp).
+struct CrbaFrame {
+  Transform X_tree;    // ^i X_parent(i) at q = 0 between the turned frames
+  Inertia I;           // the body's spatial inertia in its turned frame
+  bool split = false;  // X_tree.E = R_z(theta)^T R_x(alpha) for a revolute joint
+  double c_theta = 1.0, s_theta = 0.0;  // cos and sin of theta
+  double c_alpha = 1.0, s_alpha = 0.0, c_2alpha = 1.0, s_2alpha = 0.0;  // cos and sin of alpha and 2 alpha
+};
+
+/// CRBA's frames of every body of `model`.
+std::vector<CrbaFrame> crba_frames(const Model& model);
+
+/// A hash of the tree a Data's derived fields depend on (parent, joint types, X_tree, I), which
+/// debug builds compare on every use to catch a model edited after its Data was built.
+std::uint64_t fingerprint(const Model& model);
+
+/// Whether this build of the library compares fingerprints (debug builds: NDEBUG not defined).
+bool checks_model_fingerprint();
+
+}  // namespace detail
+
 /// `Data data(model)` allocates everything; no algorithm allocates afterwards.
 /// Results live in the fields named after them; algorithms return const references.
+/// A Data belongs to the model it was built from, as that model was then: a model edited
+/// afterwards needs a new Data (debug builds check it, detail::fingerprint).
+///
+/// forward_dynamics runs in stages, each writing its fields:
+///   1. place_joints: sin_q, cos_q and X_up (every joint at q);
+///   2. CRBA on those joints: X_crba, crba_cos, crba_sin (CRBA's frames at q), Ic, M (and M_tree,
+///      MT behind a coordinate map);
+///   3. the nonlinear effects on the same joints: v, a, f, nle (and tau_tree);
+///   4. friction, then the factor and solve: tau_f, M_ldl (a tree) or llt, qdd.
 struct Data {
   explicit Data(const Model& model);
 
+  // the model this workspace was built for: CRBA's frames and the model's fingerprint
+  std::vector<detail::CrbaFrame> crba_frame;
+  std::uint64_t model_fingerprint = 0;
+
   // kinematics, per body (internal frames)
+  VectorXd sin_q, cos_q;        // sin and cos of each joint coordinate of the tree (revolute joints)
   std::vector<Transform> X_up;  // ^i X_parent(i) at the current q
   std::vector<Matrix3d> oR;     // internal frame axes in base coordinates
   std::vector<Vector3d> op;     // internal frame origin in base coordinates
@@ -31,8 +74,8 @@ struct Data {
 
   // composite and articulated inertias, per body
   std::vector<Inertia> Ic;
-  // crba, per body between the turned frames of Model::crba_body: the placement (general bodies)
-  // or the cosine and sine of the turn by q_i + theta_i (split ones)
+  // crba, per body between the frames of crba_frame: the placement (general bodies) or the
+  // cosine and sine of the turn by q_i + theta_i (split ones)
   std::vector<Transform> X_crba;
   VectorXd crba_cos, crba_sin;
   std::vector<Matrix6d> IA;

@@ -80,19 +80,6 @@ struct Frame {
   Placement placement;
 };
 
-/// Body i as `crba` sees it: the internal frame turned about its z axis (the joint axis) by the
-/// angle that leaves the placement of its first child one turn about z and one about x. For a
-/// revolute joint that is the first child of its parent (or a root placed so), `split` holds and
-/// ^i X_parent(i)(q) = (R_z(q + theta)^T R_x(alpha), r), r = X_tree.r, cheaper to apply than a
-/// general transform (a modified-DH placement). M does not depend on the body frames.
-struct CrbaBody {
-  Transform X_tree;    // ^i X_parent(i) at q = 0 between the turned frames
-  Inertia I;           // the body's spatial inertia in its turned frame
-  bool split = false;  // X_tree.E = R_z(theta)^T R_x(alpha) for a revolute joint
-  double c_theta = 1.0, s_theta = 0.0;  // cos and sin of theta
-  double c_alpha = 1.0, s_alpha = 0.0, c_2alpha = 1.0, s_2alpha = 0.0;  // cos and sin of alpha and 2 alpha
-};
-
 /// Kinematic tree. Bodies are numbered 0..nbodies()-1 with parent[i] < i (-1: base).
 /// Every joint is re-expressed at build time so that it moves about the local z axis
 /// of its body's internal frame, whose origin lies on the joint axis; `user_frame[i]`
@@ -150,9 +137,6 @@ class Model {
   bool has_friction() const { return !friction.empty(); }
   /// ABA applies: no coordinate map and a diagonal B_m (armature).
   bool is_tree() const;
-  /// Recomputes crba_body from the tree. add_body and add_fixed_body call it; call it after
-  /// changing parent, joint_type, X_tree or I by hand.
-  void update_crba_bodies();
 
   // ---- the tree, one entry per body (read-only for algorithms) ----
   std::vector<int> parent;
@@ -160,7 +144,6 @@ class Model {
   std::vector<Transform> X_tree;     // ^i X_parent(i) at q = 0, internal frames
   std::vector<Inertia> I;            // spatial inertia in the internal frame (merged links included)
   std::vector<Placement> user_frame; // the user's body frame in the internal frame
-  std::vector<CrbaBody> crba_body;   // derived from parent, joint_type, X_tree and I (update_crba_bodies)
   std::vector<std::string> body_names, joint_names;
   std::vector<Vector3d> joint_axis;  // as given by the user, unit, in the joint frame
   std::vector<JointLimits> limits;
