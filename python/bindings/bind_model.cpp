@@ -196,6 +196,15 @@ void bind_model_class(py::module_& m) {
             return names;
           },
           "Every frame: the base, then bodies, fixed links and added frames, in order of creation.")
+      .def_property_readonly(
+          "frame_bodies",
+          [](const Model& model) {
+            std::vector<int> bodies;
+            for (const Frame& f : model.frames) bodies.push_back(f.body);
+            return bodies;
+          },
+          "The body each frame is welded to, in frame order (-1: the base).")
+      .def_readonly("parents", &Model::parent, "The parent body of each body (-1: the base); parents[i] < i.")
       .def("frame_id", &Model::frame_id, "name"_a, "Index of frame `name` (ValueError if unknown).")
       .def_property(
           "end_effector", [](const Model& model) { return model.end_effector; },

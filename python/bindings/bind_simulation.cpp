@@ -1,5 +1,5 @@
-// Simulation: the built-in controllers and the integration loop (RK4 or Dormand-Prince 5(4))
-// for rigid and elastic robots, recording x, u and the energy at the output times.
+// Simulation: the built-in controllers, and robodyn::simulate (robodyn/simulate.hpp) for rigid,
+// momentum-form, elastic and closed-chain systems: NumPy arrays and Python callables in, arrays out.
 #include <optional>
 
 #include <pybind11/stl.h>
@@ -28,172 +28,64 @@ VectorXd times_arg(const Array& x, const char* name) {
   return t;
 }
 
-// A Python function f(t, x) -> tau (N,), called with the GIL held at every stage
-class PythonController : public Controller {
- public:
-  PythonController(py::function f, Index N) : f_(std::move(f)), tau_(N) {}
-  const VectorXd& torque(double t, const ConstVectorRef& x) override {
+// A Python function f(t, x) -> tau (N,) as a C++ controller, called with the GIL at every stage
+// (f is borrowed: it must outlive the controller)
+std::unique_ptr<Controller> python_function(const py::object& f, Index N) {
+  return std::make_unique<FunctionController>(static_cast<int>(N), [&f, N](double t, const ConstVectorRef& x,
+                                                                           VectorRef tau) {
     py::gil_scoped_acquire acquire;
-    const Array tau = Array::ensure(f_(t, to_array(x, true)));
-    if (!tau) throw std::invalid_argument("the control function must return an array-like of floats");
-    tau_ = vector_arg(tau, "the control function's torque", tau_.size());
-    return tau_;
+    const Array out = Array::ensure(f(t, to_array(x, true)));
+    if (!out) throw std::invalid_argument("the control function must return an array-like of floats");
+    tau = vector_arg(out, "the control function's torque", N);
+  });
+}
+
+// The simulation options of robodyn/simulate.hpp; progress(k, T) is called with the GIL
+SimulationOptions options_arg(const std::string& method, double dt, double rtol, double atol, double max_step,
+                              long max_steps, const std::optional<Array>& effort,
+                              const std::optional<py::function>& progress) {
+  if (method != "rk4" && method != "rk45")
+    throw std::invalid_argument("method '" + method + "' is not one of ['rk4', 'rk45']");
+  SimulationOptions options;
+  options.method = method == "rk4" ? Method::RK4 : Method::RK45;
+  options.dt = dt;
+  options.adaptive.rtol = rtol;
+  options.adaptive.atol = atol;
+  options.adaptive.max_step = max_step;
+  options.adaptive.max_steps = max_steps;
+  if (effort) {
+    check_shape(*effort, "effort", {-1});  // infinite limits do not clip
+    options.effort = Vector(effort->data(), effort->shape(0));
   }
+  if (progress)
+    options.progress = [&f = *progress](Index k, Index T) {
+      py::gil_scoped_acquire acquire;
+      f(k, T);
+    };
+  return options;
+}
 
- private:
-  py::function f_;
-  VectorXd tau_;
-};
-
-// The PD part of a PD + gravity law
-class Feedback : public Controller {
- public:
-  explicit Feedback(PDGravity& law) : law_(&law) {}
-  const VectorXd& torque(double t, const ConstVectorRef& x) override { return law_->feedback(t, x); }
-
- private:
-  PDGravity* law_;
-};
-
-struct Settings {
-  std::string method;  // "rk4" | "rk45"
-  double dt;           // rk4: the largest step
-  AdaptiveOptions adaptive;
-};
-
-// Integrates `system` under `controller` from t = 0 to every output time, recording x, the
-// torque of `applied` and the energy of `observed` there (the same system and controller but
-// for the gravity-cancelling shortcut of simulate_rigid); returns (x, u, energy, steps,
-// rejected, success) with the rows reached
+// simulate(system, ...) of robodyn/simulate.hpp with the GIL released: control is a built-in
+// Controller or a Python function f(t, x) -> tau; returns (x, u, energy, steps, rejected, success)
 template <typename System>
-py::tuple run(System system, const System& observed, typename System::Workspace& data, const Array& x0,
-              const Array& t_eval, Controller& controller, Controller& applied, const Settings& settings,
-              const std::optional<py::function>& progress) {
-  const Index nx = system.state_size(), N = system.input_size();
-  const Vector x_start = vector_arg(x0, "x0", nx);
-  const VectorXd t_out = times_arg(t_eval, "t_eval");
-  if (t_out[0] < 0.0) throw std::invalid_argument("t_eval must start at t >= 0");
-  if (settings.method != "rk4" && settings.method != "rk45")
-    throw std::invalid_argument("method '" + settings.method + "' is not one of ['rk4', 'rk45']");
-  if (settings.method == "rk4" && !(settings.dt > 0.0))
-    throw std::invalid_argument("rk4 needs dt > 0, got " + std::to_string(settings.dt));
-  const Index T = t_out.size();
-  RowMatrix X(T, nx), U(T, N);
-  VectorXd E(T);
-  RungeKutta4<System> rk4(system);
-  DormandPrince5<System> rk45(system, settings.adaptive);
-  long steps = 0;
-  bool success = true;
-  Index reached = 0;
+py::tuple simulate_system(const System& system, const Array& x0, const Array& t_eval, const py::object& control,
+                          const SimulationOptions& options) {
+  check_array(x0, "x0", {-1});
+  check_array(t_eval, "t_eval", {-1});
+  std::unique_ptr<Controller> from_python;
+  if (!py::isinstance<Controller>(control)) {
+    if (!PyCallable_Check(control.ptr()))
+      throw std::invalid_argument("control must be a robodyn Controller or a callable f(t, x) -> tau");
+    from_python = python_function(control, system.input_size());
+  }
+  Controller& law = from_python ? *from_python : control.cast<Controller&>();
+  SimulationResult result;
   {
     py::gil_scoped_release release;
-    VectorXd x = x_start;
-    double t = 0.0;
-    try {
-      for (; reached < T; ++reached) {
-        const double t_next = t_out[reached];
-        if (settings.method == "rk4") {
-          // equal steps of at most dt that end on t_next
-          const Index n = static_cast<Index>(std::ceil((t_next - t) / settings.dt * (1.0 - 1e-12)));
-          const double h = n > 0 ? (t_next - t) / n : 0.0;
-          for (Index k = 0; k < n; ++k) rk4.step(data, t + k * h, x, controller, h);
-          steps += n;
-          t = t_next;
-        } else if (!rk45.advance(data, t, x, t_next, controller)) {
-          success = false;
-          break;
-        }
-        if (!x.allFinite()) throw std::domain_error("the state is not finite");
-        X.row(reached) = x.transpose();
-        U.row(reached) = applied.torque(t, x).transpose();
-        E[reached] = observed.energy(data, x);
-        if (progress) {
-          py::gil_scoped_acquire acquire;
-          (*progress)(reached + 1, T);
-        }
-      }
-    } catch (const std::domain_error& error) {
-      // a diverging state, or a singular mass matrix on the way
-      throw std::domain_error("the simulation stopped after t = " + std::to_string(t) + ": " + error.what() +
-                              "; if the state diverged, a smaller dt or method 'rk45' helps");
-    }
+    result = simulate(system, Vector(x0.data(), x0.shape(0)), Vector(t_eval.data(), t_eval.shape(0)), law, options);
   }
-  if (settings.method == "rk45") steps = rk45.steps();
-  const long rejected = settings.method == "rk45" ? rk45.rejected() : 0;
-  return py::make_tuple(to_array(X.topRows(reached)), to_array(U.topRows(reached)),
-                        to_array(E.head(reached), true), steps, rejected, success);
-}
-
-// The controller argument: a built-in Controller or a Python function f(t, x) -> tau
-std::unique_ptr<Controller> python_controller(const py::object& control, Index N) {
-  if (py::isinstance<Controller>(control)) return nullptr;
-  if (!PyCallable_Check(control.ptr()))
-    throw std::invalid_argument("control must be a robodyn Controller or a callable f(t, x) -> tau");
-  return std::make_unique<PythonController>(py::reinterpret_borrow<py::function>(control), N);
-}
-
-template <typename System>
-py::tuple simulate(const System& system, typename System::Workspace& data, const Array& x0, const Array& t_eval,
-                   Controller& law, const Settings& settings, const std::optional<Array>& effort,
-                   const std::optional<py::function>& progress) {
-  if (!effort) return run(system, system, data, x0, t_eval, law, law, settings, progress);
-  Saturation saturated(law, vector_arg(*effort, "effort", system.input_size()));
-  return run(system, system, data, x0, t_eval, saturated, saturated, settings, progress);
-}
-
-template <typename System>
-py::tuple simulate(const System& system, typename System::Workspace& data, const Array& x0, const Array& t_eval,
-                   const py::object& control, const Settings& settings, const std::optional<Array>& effort,
-                   const std::optional<py::function>& progress) {
-  std::unique_ptr<Controller> from_python = python_controller(control, system.input_size());
-  Controller& law = from_python ? *from_python : control.cast<Controller&>();
-  return simulate(system, data, x0, t_eval, law, settings, effort, progress);
-}
-
-// A controller of the state [q, qd] driven from the momentum state [q, p]: qd = (M + B_m)^-1 p
-class OnVelocities : public Controller {
- public:
-  OnVelocities(const Model& model, Controller& law)
-      : model_(&model), law_(&law), data_(model), x_(2 * model.dof()), zero_(VectorXd::Zero(model.dof())) {}
-  const VectorXd& torque(double t, const ConstVectorRef& x) override {
-    const Index N = model_->dof();
-    x_.head(N) = x.head(N);
-    x_.tail(N) = momentum_dynamics(*model_, data_, x.head(N), x.tail(N), zero_).head(N);
-    return law_->torque(t, x_);
-  }
-
- private:
-  const Model* model_;
-  Controller* law_;
-  Data data_;
-  VectorXd x_, zero_;
-};
-
-// PD + gravity compensation of this very model, unsaturated: g(q) cancels exactly in the closed
-// loop, M qdd + c + tau_f = Kp (q_ref - q) - Kd qd, so the gravity-free model is integrated
-// under the PD part (one gravity pass less per stage); u and the energy are the real ones.
-py::tuple simulate_rigid(const Model& model, const Array& x0, const Array& t_eval, const py::object& control,
-                         const Settings& settings, const std::optional<Array>& effort,
-                         const std::optional<py::function>& progress) {
-  Data data(model);
-  const RigidSystem system(model);
-  if (effort || !py::isinstance<PDGravity>(control)) return simulate(system, data, x0, t_eval, control, settings,
-                                                                     effort, progress);
-  PDGravity& law = control.cast<PDGravity&>();
-  if (&law.model() != &model) return simulate(system, data, x0, t_eval, control, settings, effort, progress);
-  Model weightless = model;
-  weightless.set_gravity(Vector3d::Zero());
-  Feedback feedback(law);
-  return run(RigidSystem(weightless), system, data, x0, t_eval, feedback, law, settings, progress);
-}
-
-Settings settings_arg(const std::string& method, double dt, double rtol, double atol, double max_step, long max_steps) {
-  Settings s{method, dt, AdaptiveOptions{}};
-  s.adaptive.rtol = rtol;
-  s.adaptive.atol = atol;
-  s.adaptive.max_step = max_step;
-  s.adaptive.max_steps = max_steps;
-  return s;
+  return py::make_tuple(to_array(result.x), to_array(result.u), to_array(result.energy, true), result.stats.steps,
+                        result.stats.rejected, result.stats.success);
 }
 
 void bind_controllers(py::module_& m) {
@@ -258,8 +150,8 @@ void bind_simulation(py::module_& m) {
       [](const Model& model, const Array& x0, const Array& t_eval, const py::object& control, const std::string& method,
          double dt, double rtol, double atol, double max_step, long max_steps, const std::optional<Array>& effort,
          const std::optional<py::function>& progress) {
-        return simulate_rigid(model, x0, t_eval, control, settings_arg(method, dt, rtol, atol, max_step, max_steps),
-                              effort, progress);
+        return simulate_system(RigidSystem(model), x0, t_eval, control,
+                               options_arg(method, dt, rtol, atol, max_step, max_steps, effort, progress));
       },
       "model"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
       "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),
@@ -269,11 +161,8 @@ void bind_simulation(py::module_& m) {
       [](const Model& model, const Array& x0, const Array& t_eval, const py::object& control, const std::string& method,
          double dt, double rtol, double atol, double max_step, long max_steps, const std::optional<Array>& effort,
          const std::optional<py::function>& progress) {
-        Data data(model);
-        std::unique_ptr<Controller> from_python = python_controller(control, model.dof());
-        OnVelocities law(model, from_python ? *from_python : control.cast<Controller&>());
-        return simulate(MomentumSystem(model), data, x0, t_eval, static_cast<Controller&>(law),
-                        settings_arg(method, dt, rtol, atol, max_step, max_steps), effort, progress);
+        return simulate_system(MomentumSystem(model), x0, t_eval, control,
+                               options_arg(method, dt, rtol, atol, max_step, max_steps, effort, progress));
       },
       "model"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
       "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),
@@ -283,9 +172,8 @@ void bind_simulation(py::module_& m) {
       [](const Model& model, const ElasticJoints& elastic, const Array& x0, const Array& t_eval,
          const py::object& control, const std::string& method, double dt, double rtol, double atol, double max_step,
          long max_steps, const std::optional<Array>& effort, const std::optional<py::function>& progress) {
-        ElasticData data(model);
-        return simulate(ElasticSystem(model, elastic), data, x0, t_eval, control,
-                        settings_arg(method, dt, rtol, atol, max_step, max_steps), effort, progress);
+        return simulate_system(ElasticSystem(model, elastic), x0, t_eval, control,
+                               options_arg(method, dt, rtol, atol, max_step, max_steps, effort, progress));
       },
       "model"_a, "elastic"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
       "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),
@@ -295,9 +183,8 @@ void bind_simulation(py::module_& m) {
       [](const ClosedChain& chain, const Array& x0, const Array& t_eval, const py::object& control,
          const std::string& method, double dt, double rtol, double atol, double max_step, long max_steps,
          const std::optional<Array>& effort, const std::optional<py::function>& progress) {
-        ClosedChainData data(chain);
-        return simulate(ClosedChainSystem(chain), data, x0, t_eval, control,
-                        settings_arg(method, dt, rtol, atol, max_step, max_steps), effort, progress);
+        return simulate_system(ClosedChainSystem(chain), x0, t_eval, control,
+                               options_arg(method, dt, rtol, atol, max_step, max_steps, effort, progress));
       },
       "chain"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
       "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(),

@@ -27,7 +27,7 @@ void bind_closed_chain(py::module_& m);  // loop constraints, closed-chain dynam
 void bind_task_space(py::module_& m);  // Jdot qd and Jdot of frame origins
 void bind_derivatives(py::module_& m); // dtau/dq, dtau/dqd, G, forward dynamics derivatives, linearization
 void bind_parallel(py::module_& m);    // set_num_threads, get_num_threads: the threads of batches
-void bind_serialization(py::module_& m);  // pickling of Model and ElasticJoints
+void bind_serialization(py::module_& m);  // models as bytes and files, pickling of Model and ElasticJoints
 void bind_export(py::module_& m);        // URDF text from a Model
 
 /// The number of threads of a batch started by the calling thread: its own setting (a Robot

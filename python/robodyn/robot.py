@@ -423,9 +423,20 @@ class Robot:
         return f"Robot(name={self.name!r}, dof={self.dof}, end_effector={self.end_effector!r})"
 
     def __getstate__(self) -> dict:
-        """What pickle keeps: the model (robodyn._core.Model pickles every field), not the
-        workspace, which is rebuilt on first use."""
+        """What pickle keeps: the model (robodyn._core.Model pickles as robodyn's binary model
+        format, every field), not the workspace, which is rebuilt on first use."""
         return {**self.__dict__, "_data": None}
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Writes the model to the file `path` in robodyn's binary model format, which Robot.load
+        and C++'s robodyn::load_model read back as the same model, bit for bit."""
+        _core.save_model(self._model, os.fspath(path))
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> Robot:
+        """The robot saved in the file `path` by save() or C++'s robodyn::save_model (ValueError
+        when the file cannot be read or does not hold a robodyn model)."""
+        return cls._from_model(_core.load_model(os.fspath(path)))
 
     # ---- per-joint inputs ----
 

@@ -19,6 +19,8 @@
 #include "robodyn/regressor.hpp"
 #include "robodyn/rnea.hpp"
 #include "robodyn/rotors.hpp"
+#include "robodyn/simulate.hpp"
+#include "robodyn/serialization.hpp"
 #include "robodyn/spatial.hpp"
 #include "robodyn/stiction.hpp"
 #include "robodyn/task_space.hpp"
