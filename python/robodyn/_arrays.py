@@ -6,7 +6,8 @@ real_array refuses it, as the C++ bindings do (docs/robustness.md).
 
 from __future__ import annotations
 
-from typing import Any
+import math
+from typing import Any, Optional
 
 import numpy as np
 
@@ -35,6 +36,36 @@ def finite_vector(value: Any, name: str, n: int) -> np.ndarray:
     if not np.all(np.isfinite(v)):
         raise ValueError(f"{name} must be finite, got {v}")
     return v
+
+
+def per_joint(value: Any, name: str, n: int) -> np.ndarray:
+    """`value` as a finite (n,) float array, one entry per joint; a scalar is repeated."""
+    v = real_array(value, name)
+    if v.ndim == 0:
+        v = np.full(n, float(v))
+    if v.shape != (n,):
+        raise ValueError(f"{name} has shape {v.shape}, expected a scalar or ({n},)")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be finite, got {v}")
+    return v
+
+
+def configuration(value: Any, name: str, n: Optional[int] = None) -> np.ndarray:
+    """`value` as a finite (n,) float array (any length when n is None; a scalar is one entry)."""
+    v = np.atleast_1d(real_array(value, name))
+    if v.ndim != 1 or (n is not None and v.shape != (n,)):
+        raise ValueError(f"{name} has shape {np.shape(value)}, expected ({n if n is not None else 'N'},)")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be finite, got {v}")
+    return v
+
+
+def positive(value: Any, name: str) -> float:
+    """`value` as a finite float > 0; ValueError naming `name` otherwise."""
+    x = float(value)
+    if not (math.isfinite(x) and x > 0.0):
+        raise ValueError(f"{name} must be a finite number > 0, got {value}")
+    return x
 
 
 def samples(value: Any, name: str, n: int) -> np.ndarray:

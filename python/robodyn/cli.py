@@ -78,7 +78,7 @@ def robot_source(spec: str) -> tuple:
     path = Path(spec)
     if not path.is_file():
         raise UsageError(f"'{spec}' is neither a model nor a robot file ({_not_a_file(path)}); "
-                         f"{models._choices(spec)}")
+                         f"{models.choices(spec)}")
     if not os.access(path, os.R_OK):
         raise UsageError(f"'{spec}': the file is not readable (permissions)")
     return ("MJCF", path) if path.suffix.lower() in MJCF_SUFFIXES else ("URDF", path)
@@ -246,8 +246,8 @@ def frame_parents(robot, tree=None):
     """{frame: its parent frame} for every frame but the base. From the URDF's joints when the
     robot came from a URDF file (`tree`, a UrdfTree); else from the model's body tree (its parent
     bodies and the body each frame is welded to), where a frame welded to a body hangs off it."""
-    state = robot._model.__getstate__()  # the body tree and each frame's body, bound for pickling
-    frames, body_of, parent_body = state["frame_names"], state["frame_bodies"], state["parent"]
+    model = robot._model
+    frames, body_of, parent_body = model.frame_names, model.frame_bodies, model.parents
     if tree is not None:
         return {f: tree.parent[f] for f in frames[1:] if tree.parent.get(f) in frames}
     names = [frames[0]] + robot.body_names  # the frame of body b is names[b + 1], the base's names[0]

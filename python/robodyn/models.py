@@ -449,7 +449,7 @@ def names() -> list[str]:
     return sorted([*_BUILDERS, *_example_robots()])
 
 
-def _choices(name: str) -> str:
+def choices(name: str) -> str:
     """"models: ..." for an unknown `name`, the closest first, and what example-robot-data would add."""
     text = f"models: {', '.join(closest_first(name, names()))}"
     if example_robots_dir() is None:
@@ -467,5 +467,5 @@ def get(name: str, **kwargs) -> Robot:
         return _BUILDERS[name](**kwargs)
     path = example_robot_urdf(name)
     if path is None:
-        raise ValueError(f"unknown model {name!r}; {_choices(name)}")
+        raise ValueError(f"unknown model {name!r}; {choices(name)}")
     return _load_example(name, path, **kwargs)

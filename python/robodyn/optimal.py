@@ -34,6 +34,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import time_scaling, trajectory as _trajectory
+from ._arrays import configuration, positive
 from .robot import Robot
 
 __all__ = ["OptimalMotion", "energy", "minimum_energy", "minimum_time"]
@@ -441,7 +442,7 @@ def _limits(robot: Robot, tau_max: Any, tau_min: Any) -> tuple:
         if tau_min is not None:
             raise ValueError("tau_min needs tau_max")
         return np.full(robot.dof, np.inf), np.full(robot.dof, -np.inf)
-    return time_scaling._limits(tau_max, tau_min, robot.dof)
+    return time_scaling.torque_limits(tau_max, tau_min, robot.dof)
 
 
 def _check_rest(robot: Robot, q: np.ndarray, name: str, upper: np.ndarray, lower: np.ndarray) -> None:
@@ -470,8 +471,8 @@ def _inputs(robot: Robot, q_start: Any, q_goal: Any, nodes: int, upper: np.ndarr
     """(q0, q1, nodes, (q_lower, q_upper, qd_max)), checked."""
     if not isinstance(robot, Robot):
         raise ValueError(f"robot must be a robodyn.Robot, got {type(robot).__name__}")
-    q0 = _trajectory._configuration(q_start, "q_start", robot.dof)
-    q1 = _trajectory._configuration(q_goal, "q_goal", robot.dof)
+    q0 = configuration(q_start, "q_start", robot.dof)
+    q1 = configuration(q_goal, "q_goal", robot.dof)
     if np.array_equal(q0, q1):
         raise ValueError("q_start and q_goal are equal: there is no motion to optimize")
     if int(nodes) != nodes or nodes < 2:
@@ -598,7 +599,7 @@ def minimum_energy(robot: Robot, q_start: Any, q_goal: Any, duration: float, tau
     non-convex under gravity (swinging motions): the result is a local minimum. Light distal
     links (a wrist) make fast motions cheap: without velocity limits the optimizer may exploit
     the samples (a RuntimeWarning says so), then give qd_max or more nodes."""
-    T = _trajectory._positive(duration, "duration")
+    T = positive(duration, "duration")
     upper, lower = _limits(robot, tau_max, tau_min)
     W = _weight(R, robot.dof)
     q0, q1, nodes, (q_lower, q_upper, speed) = _inputs(robot, q_start, q_goal, nodes, upper, lower, qd_max)

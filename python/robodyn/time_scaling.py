@@ -20,7 +20,7 @@ import numpy as np
 
 from ._arrays import real_array
 
-__all__ = ["ActiveConstraint", "active_constraint", "minimum_factor", "scaled_torque"]
+__all__ = ["ActiveConstraint", "active_constraint", "minimum_factor", "scaled_torque", "torque_limits"]
 
 
 class ActiveConstraint(NamedTuple):
@@ -48,8 +48,9 @@ def _torques(tau: Any, g: Any) -> tuple:
     return np.atleast_2d(tau_arr), np.atleast_2d(g_arr)
 
 
-def _limits(tau_max: Any, tau_min: Any, n: int) -> tuple:
-    """tau_max and tau_min as (N,) arrays; tau_min defaults to -tau_max."""
+def torque_limits(tau_max: Any, tau_min: Any, n: int) -> tuple:
+    """(tau_max, tau_min) as (n,) arrays, checked: numbers or one per joint, not NaN (inf: no
+    limit), tau_min below tau_max; tau_min defaults to -tau_max."""
     upper = real_array(tau_max, "tau_max")
     upper = np.full(n, float(upper)) if upper.ndim == 0 else upper
     if upper.shape != (n,) or np.any(np.isnan(upper)):
@@ -97,7 +98,7 @@ def active_constraint(tau: Any, g: Any, tau_max: Any, tau_min: Optional[Any] = N
     gravity alone breaks a limit (no k helps).
     """
     tau_arr, g_arr = _torques(tau, g)
-    upper, lower = _limits(tau_max, tau_min, tau_arr.shape[1])
+    upper, lower = torque_limits(tau_max, tau_min, tau_arr.shape[1])
     d = tau_arr - g_arr
     _check_gravity(g_arr, d, upper, lower)
     # the largest x = 1/k^2 each sample and joint allows (inf where it sets no bound)

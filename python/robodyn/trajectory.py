@@ -15,36 +15,16 @@ from typing import Any, Optional
 
 import numpy as np
 
-from ._arrays import real_array, require_finite
+from ._arrays import configuration, per_joint, positive, real_array, require_finite
 
 __all__ = ["Trajectory", "PolynomialTrajectory", "TrapezoidalTrajectory", "PiecewiseCubicTrajectory",
            "ScaledTrajectory", "cubic", "quintic", "trapezoidal", "piecewise_cubic"]
 
 
-def _configuration(value: Any, name: str, n: Optional[int] = None) -> np.ndarray:
-    """`value` as a finite (N,) float array."""
-    v = np.atleast_1d(real_array(value, name))
-    if v.ndim != 1 or (n is not None and v.shape != (n,)):
-        raise ValueError(f"{name} has shape {np.shape(value)}, expected ({n if n is not None else 'N'},)")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
-
-
-def _positive(value: Any, name: str) -> float:
-    x = float(value)
-    if not (np.isfinite(x) and x > 0.0):
-        raise ValueError(f"{name} must be a finite number > 0, got {value}")
-    return x
-
-
-def _per_joint_positive(value: Any, name: str, n: int) -> np.ndarray:
-    v = real_array(value, name)
-    v = np.full(n, float(v)) if v.ndim == 0 else v
-    if v.shape != (n,):
-        raise ValueError(f"{name} has shape {v.shape}, expected a scalar or ({n},)")
-    if not np.all(np.isfinite(v) & (v > 0.0)):
-        raise ValueError(f"{name} must be finite and > 0, got {v}")
+def _positive_per_joint(value: Any, name: str, n: int) -> np.ndarray:
+    v = per_joint(value, name, n)
+    if not np.all(v > 0.0):
+        raise ValueError(f"{name} must be > 0, got {v}")
     return v
 
 
@@ -91,9 +71,9 @@ class PolynomialTrajectory(Trajectory):
     polynomial s, s(0) = 0, s(1) = 1 (cubic: 3 u^2 - 2 u^3; quintic: 10 u^3 - 15 u^4 + 6 u^5)."""
 
     def __init__(self, q0: Any, q1: Any, duration: float, coefficients: np.ndarray, name: str) -> None:
-        self.q0 = _configuration(q0, "q0")
-        self.q1 = _configuration(q1, "q1", self.q0.size)
-        self.duration = _positive(duration, "duration")
+        self.q0 = configuration(q0, "q0")
+        self.q1 = configuration(q1, "q1", self.q0.size)
+        self.duration = positive(duration, "duration")
         self.breakpoints = np.array([0.0, self.duration])
         self.coefficients = np.asarray(coefficients, dtype=float)  # of s(u), increasing powers
         self.name = name
@@ -181,11 +161,11 @@ def trapezoidal(q0: Any, q1: Any, v_max: Any, a_max: Any, duration: Optional[flo
     `duration` (a lower cruise velocity). Otherwise each joint runs its own fastest trapezoid (or
     the one lasting `duration`) and rests once it has arrived.
     """
-    q0 = _configuration(q0, "q0")
-    q1 = _configuration(q1, "q1", q0.size)
-    v_max = _per_joint_positive(v_max, "v_max", q0.size)
-    a_max = _per_joint_positive(a_max, "a_max", q0.size)
-    duration = None if duration is None else _positive(duration, "duration")
+    q0 = configuration(q0, "q0")
+    q1 = configuration(q1, "q1", q0.size)
+    v_max = _positive_per_joint(v_max, "v_max", q0.size)
+    a_max = _positive_per_joint(a_max, "a_max", q0.size)
+    duration = None if duration is None else positive(duration, "duration")
     distance = np.abs(q1 - q0)
     if not np.any(distance > 0.0):
         raise ValueError("trapezoidal: q0 and q1 are equal, there is no motion to time")
@@ -243,13 +223,14 @@ class ScaledTrajectory(Trajectory):
     """The path of `base` in k times the time: q_s(t) = q(t / k), qd_s = qd / k, qdd_s = qdd / k^2."""
 
     def __init__(self, base: Trajectory, k: float) -> None:
-        self.base, self.k = base, _positive(k, "k")
+        self.base, self.k = base, positive(k, "k")
         self.q0, self.q1 = base.q0, base.q1
         self.duration = self.k * base.duration
         self.breakpoints = self.k * base.breakpoints
 
     def _evaluate(self, t: np.ndarray) -> tuple:
-        q, qd, qdd = self.base._evaluate(t / self.k)
+        # t / k within the base's duration: k T / k may round above T, where sample() holds at rest
+        q, qd, qdd = self.base.sample(np.minimum(t / self.k, self.base.duration))
         return q, qd / self.k, qdd / self.k**2
 
     def __repr__(self) -> str:

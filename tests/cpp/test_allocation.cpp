@@ -107,12 +107,13 @@ void check_counters_work() {
 }  // namespace
 
 int main() {
-  check_counters_work();
-  check_model("serial chain", random_tree(7, false, 1), 11);
-  check_model("long serial chain", random_tree(60, false, 2), 12);
-  check_model("branched tree", random_tree(30, true, 3), 13);
-  check_model("URDF tree", urdf::load_string(urdf_tree()), 14);
-  check_model("DH arm", dh::build(dh_arm_standard()), 15);
-  check_model("mapped tree with motors and friction", mapped_model(), 16);
+  RUN(check_counters_work);
+  run("serial chain", [] { check_model("serial chain", random_tree(7, false, 1), 11); });
+  run("long serial chain", [] { check_model("long serial chain", random_tree(60, false, 2), 12); });
+  run("branched tree", [] { check_model("branched tree", random_tree(30, true, 3), 13); });
+  run("URDF tree", [] { check_model("URDF tree", urdf::load_string(urdf_tree()), 14); });
+  run("DH arm", [] { check_model("DH arm", dh::build(dh_arm_standard()), 15); });
+  run("mapped tree with motors and friction",
+      [] { check_model("mapped tree with motors and friction", mapped_model(), 16); });
   return exit_code();
 }

@@ -370,13 +370,13 @@ void urdf_mimic_map() {
 }  // namespace
 
 int main() {
-  dh_standard_equals_modified();
-  urdf_matches_hand_built();
-  urdf_fixed_links_merged();
-  urdf_chain_extraction();
-  urdf_locked_joints();
-  urdf_from_file();
-  urdf_load_warnings();
-  urdf_mimic_map();
+  RUN(dh_standard_equals_modified);
+  RUN(urdf_matches_hand_built);
+  RUN(urdf_fixed_links_merged);
+  RUN(urdf_chain_extraction);
+  RUN(urdf_locked_joints);
+  RUN(urdf_from_file);
+  RUN(urdf_load_warnings);
+  RUN(urdf_mimic_map);
   return exit_code();
 }

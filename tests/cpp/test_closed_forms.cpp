@@ -141,9 +141,9 @@ void cartesian() {
 }  // namespace
 
 int main() {
-  planar_2r_by_add_body();
-  planar_2r_by_dh();
-  pendulum();
-  cartesian();
+  RUN(planar_2r_by_add_body);
+  RUN(planar_2r_by_dh);
+  RUN(pendulum);
+  RUN(cartesian);
   return exit_code();
 }

@@ -50,10 +50,10 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
 }  // namespace
 
 int main() {
-  check_model("serial chain", random_tree(7, false, 1), 21);
-  check_model("branched tree", random_tree(30, true, 3), 23);
-  check_model("URDF tree", urdf::load_string(urdf_tree()), 24);
-  check_model("DH arm", dh::build(dh_arm_standard()), 25);
-  check_model("mapped tree with motors", mapped_model(), 26);
+  run("serial chain", [] { check_model("serial chain", random_tree(7, false, 1), 21); });
+  run("branched tree", [] { check_model("branched tree", random_tree(30, true, 3), 23); });
+  run("URDF tree", [] { check_model("URDF tree", urdf::load_string(urdf_tree()), 24); });
+  run("DH arm", [] { check_model("DH arm", dh::build(dh_arm_standard()), 25); });
+  run("mapped tree with motors", [] { check_model("mapped tree with motors", mapped_model(), 26); });
   return exit_code();
 }

@@ -139,12 +139,13 @@ void check_errors() {
 }  // namespace
 
 int main() {
-  check_model("serial chain", random_tree(7, false, 1), 31);
-  check_model("branched tree", random_tree(20, true, 3), 33);
-  check_model("URDF tree", urdf::load_string(urdf_tree()), 34);
-  check_model("DH arm", dh::build(dh_arm_standard()), 35);
-  check_model("mapped tree with motors and friction", mapped_model(), 36);
-  check_equilibrium();
-  check_errors();
+  run("serial chain", [] { check_model("serial chain", random_tree(7, false, 1), 31); });
+  run("branched tree", [] { check_model("branched tree", random_tree(20, true, 3), 33); });
+  run("URDF tree", [] { check_model("URDF tree", urdf::load_string(urdf_tree()), 34); });
+  run("DH arm", [] { check_model("DH arm", dh::build(dh_arm_standard()), 35); });
+  run("mapped tree with motors and friction",
+      [] { check_model("mapped tree with motors and friction", mapped_model(), 36); });
+  RUN(check_equilibrium);
+  RUN(check_errors);
   return exit_code();
 }

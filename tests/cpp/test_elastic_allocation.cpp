@@ -71,9 +71,9 @@ void check_robot(const std::string& name, const Model& rigid, unsigned seed) {
 }  // namespace
 
 int main() {
-  check_robot("serial chain", random_tree(7, false, 1), 21);
-  check_robot("long serial chain", random_tree(40, false, 2), 22);
-  check_robot("branched tree", random_tree(20, true, 3), 23);
-  check_robot("URDF tree", urdf::load_string(urdf_tree()), 24);
+  run("serial chain", [] { check_robot("serial chain", random_tree(7, false, 1), 21); });
+  run("long serial chain", [] { check_robot("long serial chain", random_tree(40, false, 2), 22); });
+  run("branched tree", [] { check_robot("branched tree", random_tree(20, true, 3), 23); });
+  run("URDF tree", [] { check_robot("URDF tree", urdf::load_string(urdf_tree()), 24); });
   return exit_code();
 }

@@ -168,10 +168,10 @@ void singular_mass_matrix() {
 }  // namespace
 
 int main() {
-  bad_inertia();
-  bad_structure();
-  bad_urdf();
-  wrong_sizes();
-  singular_mass_matrix();
+  RUN(bad_inertia);
+  RUN(bad_structure);
+  RUN(bad_urdf);
+  RUN(wrong_sizes);
+  RUN(singular_mass_matrix);
   return exit_code();
 }

@@ -212,14 +212,15 @@ void check_lugre_stick_slip() {
 }  // namespace
 
 int main() {
+  // one generator through the tests, in this order
   Rng rng(7);
   const Model planar = planar_2r(random_planar_2r(rng));
-  check_allocation_free(planar, rng);
-  check_allocation_free(random_tree(6, true, 3), rng);
-  check_lugre_and_momentum(random_tree(4, false, 5), rng);
-  check_elastic(random_tree(3, false, 11), rng);
-  check_rk4_order(planar);
-  check_dopri5_and_momentum(planar);
-  check_lugre_stick_slip();
+  run("allocation free: planar 2R", [&] { check_allocation_free(planar, rng); });
+  run("allocation free: branched tree", [&] { check_allocation_free(random_tree(6, true, 3), rng); });
+  run("LuGre and momentum", [&] { check_lugre_and_momentum(random_tree(4, false, 5), rng); });
+  run("elastic joints", [&] { check_elastic(random_tree(3, false, 11), rng); });
+  run("RK4 order", [&] { check_rk4_order(planar); });
+  run("Dormand-Prince and momentum", [&] { check_dopri5_and_momentum(planar); });
+  RUN(check_lugre_stick_slip);
   return exit_code();
 }

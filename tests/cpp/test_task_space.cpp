@@ -76,12 +76,13 @@ void check_errors() {
 }  // namespace
 
 int main() {
-  check_planar_2r();
+  RUN(check_planar_2r);
   for (int N = 1; N <= 20; ++N) {
-    check_tree(N, false);
-    check_tree(N, true);
-    check_mapped(N);
+    const std::string n = std::to_string(N);
+    run("serial chain N = " + n, [N] { check_tree(N, false); });
+    run("branched tree N = " + n, [N] { check_tree(N, true); });
+    run("mapped tree N = " + n, [N] { check_mapped(N); });
   }
-  check_errors();
+  RUN(check_errors);
   return exit_code();
 }

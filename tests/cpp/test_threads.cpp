@@ -116,9 +116,10 @@ void check_concurrent_urdf_loading() {
 }  // namespace
 
 int main() {
-  check_shared_model(random_tree(24, true, 11), 1);
-  check_shared_model(random_tree(24, false, 12), 2);
-  check_shared_model(mapped_model(), 3);
-  check_concurrent_urdf_loading();
+  // robodyn_test::run, not this file's run(model, inputs)
+  robodyn_test::run("shared model: branched tree", [] { check_shared_model(random_tree(24, true, 11), 1); });
+  robodyn_test::run("shared model: serial chain", [] { check_shared_model(random_tree(24, false, 12), 2); });
+  robodyn_test::run("shared model: mapped tree", [] { check_shared_model(mapped_model(), 3); });
+  RUN(check_concurrent_urdf_loading);
   return exit_code();
 }

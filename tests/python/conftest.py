@@ -1,14 +1,17 @@
-"""Shared fixtures: example-robot-data URDFs, seeded random robots, the Pinocchio oracle and a
+"""Shared fixtures: example-robot-data URDFs, seeded random robots, the Pinocchio oracle, one
+factory of the robots the oracle tests sweep (the Panda, the UR5, random trees) and a
 relative-error assertion that keeps the worst error of each quantity for the summary."""
 
 import sys
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import random_urdf
+import robodyn as rd
 
 ROBOTS_SUBDIR = Path("cmeel.prefix", "share", "example-robot-data", "robots")
 
@@ -151,6 +154,42 @@ class PinocchioOracle:
 @pytest.fixture(scope="session")
 def oracle():
     return PinocchioOracle
+
+
+class OracleRobot(NamedTuple):
+    """A robot loaded from URDF text, with what its Pinocchio oracle is built from."""
+
+    robot: rd.Robot
+    urdf: str  # the URDF text
+    locked: tuple  # the joints welded at q = 0
+
+    def pinocchio(self) -> PinocchioOracle:
+        """Pinocchio's model of the same text, at the robot's coordinates and gravity."""
+        return PinocchioOracle.from_xml(self.urdf, self.robot, self.locked)
+
+
+@pytest.fixture(scope="session")
+def oracle_robot(panda_urdf, panda_fingers, ur5_urdf):
+    """oracle_robot(case, friction=True, gravity=None) -> OracleRobot, a new robot on each call.
+
+    case: "panda" (fingers locked, the 7-dof arm), "ur5", or a random tree (n, seed, branched) of
+    random_urdf. gravity None: -9.81 z for the arms, random_gravity(default_rng([n, seed,
+    branched, 1])) for a random tree. friction: the URDF's <dynamics> as in Robot.from_urdf (the
+    random trees have none)."""
+    arms = {"panda": (panda_urdf, panda_fingers), "ur5": (ur5_urdf, ())}
+
+    def make(case, friction=True, gravity=None):
+        if case in arms:
+            path, locked = arms[case]
+            urdf, default_gravity = path.read_text(), (0.0, 0.0, -9.81)
+        else:
+            urdf, locked = random_urdf.random_urdf(*case), ()
+            default_gravity = random_urdf.random_gravity(np.random.default_rng([*case, 1]))
+        gravity = default_gravity if gravity is None else gravity
+        robot = rd.Robot.from_urdf(urdf, locked_joints=locked, friction=friction, gravity=gravity)
+        return OracleRobot(robot, urdf, tuple(locked))
+
+    return make
 
 
 # ---- relative errors ----

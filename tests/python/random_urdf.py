@@ -15,6 +15,9 @@ CASES = [(n, seed, branched) for n in range(1, 31) for branched in (False, True)
 
 
 def case_id(case):
+    """The test id of a case: a named robot as named ("panda"), a random one as chain7-s0 or tree7-s0."""
+    if isinstance(case, str):
+        return case
     n, seed, branched = case
     return f"{'tree' if branched else 'chain'}{n}-s{seed}"
 

@@ -8,14 +8,10 @@ import pinocchio as pin
 import pytest
 
 import robodyn as rd
-from random_urdf import case_id, random_gravity, random_state
+from random_urdf import case_id, random_state
 
 CASES = [(n, seed, branched) for n in (1, 2, 3, 7, 12, 30) for branched in (False, True) for seed in (0,)]
 STATES = 3
-
-
-def random_robot(xml, case):
-    return rd.Robot.from_urdf(xml, gravity=random_gravity(np.random.default_rng([*case, 1])))
 
 
 def with_motors(robot):
@@ -25,21 +21,16 @@ def with_motors(robot):
     return robot
 
 
-@pytest.fixture(scope="module", params=["panda", "ur5", "panda-rotors", "ur5-motors", *CASES],
-                ids=lambda p: p if isinstance(p, str) else case_id(p))
-def robot(request, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf):
-    if request.param == "panda":
-        return rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
-    if request.param == "ur5":
-        return rd.Robot.from_urdf(ur5_urdf)
+@pytest.fixture(scope="module", params=["panda", "ur5", "panda-rotors", "ur5-motors", *CASES], ids=case_id)
+def robot(request, oracle_robot):
     if request.param == "panda-rotors":
         # rotor bodies behind a coordinate map; S = T^T S_tree T cancels terms of order n_r^3, so
         # moderate gear ratios keep the rounding of S qd under 1e-12 |S| |qd|
-        panda = rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
+        panda = oracle_robot("panda").robot
         return panda.with_rotor_bodies(np.full(7, 1e-4), np.linspace(5.0, 10.0, 7), rotor_mass=0.3)
     if request.param == "ur5-motors":
-        return with_motors(rd.Robot.from_urdf(ur5_urdf))
-    return random_robot(random_robot_urdf(*request.param), request.param)
+        return with_motors(oracle_robot("ur5").robot)
+    return oracle_robot(request.param).robot
 
 
 def states(robot, seed=0, count=STATES):
@@ -108,19 +99,11 @@ def test_batches(robot):
         np.testing.assert_array_equal(Mdot[t], robot.mass_matrix_derivative(x["q"], x["qd"]))
 
 
-@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=lambda p: p if isinstance(p, str) else case_id(p))
-def pair(request, oracle, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf):
+@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=case_id)
+def pair(request, oracle_robot):
     """A robot and the Pinocchio oracle of the same URDF."""
-    if request.param == "panda":
-        urdf, locked = panda_urdf.read_text(), panda_fingers
-        robot = rd.Robot.from_urdf(urdf, locked_joints=locked)
-    elif request.param == "ur5":
-        urdf, locked = ur5_urdf.read_text(), ()
-        robot = rd.Robot.from_urdf(urdf)
-    else:
-        urdf, locked = random_robot_urdf(*request.param), ()
-        robot = random_robot(urdf, request.param)
-    return robot, oracle.from_xml(urdf, robot, locked)
+    made = oracle_robot(request.param)
+    return made.robot, made.pinocchio()
 
 
 def test_against_pinocchio(pair, assert_close):

@@ -17,7 +17,7 @@ import pytest
 
 import robodyn as rd
 from hand_models import P, rigid_2r
-from random_urdf import case_id, random_gravity, random_state
+from random_urdf import case_id, random_state
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = [(n, seed, branched) for n in (1, 2, 5, 9, 16, 30) for branched in (False, True) for seed in (0, 1)]
@@ -46,15 +46,11 @@ class Pair:
         return np.asarray(A)[np.ix_(i, i)]
 
 
-@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=lambda p: p if isinstance(p, str) else case_id(p))
-def pair(request, oracle, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf):
-    if request.param in ("panda", "ur5"):
-        urdf, locked = (panda_urdf, panda_fingers) if request.param == "panda" else (ur5_urdf, ())
-        robot = rd.Robot.from_urdf(urdf, locked_joints=locked, friction=False)
-        return Pair(robot, oracle.from_xml(urdf.read_text(), robot, locked), seed=robot.dof)
-    xml = random_robot_urdf(*request.param)
-    robot = rd.Robot.from_urdf(xml, gravity=random_gravity(np.random.default_rng([*request.param, 1])))
-    return Pair(robot, oracle.from_xml(xml, robot), seed=[*request.param, 3])
+@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=case_id)
+def pair(request, oracle_robot):
+    made = oracle_robot(request.param, friction=False)
+    seed = made.robot.dof if isinstance(request.param, str) else [*request.param, 3]
+    return Pair(made.robot, made.pinocchio(), seed)
 
 
 # ---- against Pinocchio ----

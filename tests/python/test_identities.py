@@ -4,22 +4,16 @@ seeded random trees and on the Panda and UR5 arms."""
 import numpy as np
 import pytest
 
-import robodyn as rd
-from random_urdf import case_id, random_gravity, random_state
+from random_urdf import case_id, random_state
 
 SIZES = (1, 2, 3, 5, 8, 13, 21, 30)
 CASES = [(n, seed, branched) for n in SIZES for branched in (False, True) for seed in (3, 4)]
 STATES = 3
 
 
-@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=lambda p: p if isinstance(p, str) else case_id(p))
-def robot(request, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf):
-    if request.param == "panda":
-        return rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
-    if request.param == "ur5":
-        return rd.Robot.from_urdf(ur5_urdf)
-    case = request.param
-    return rd.Robot.from_urdf(random_robot_urdf(*case), gravity=random_gravity(np.random.default_rng([*case, 1])))
+@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=case_id)
+def robot(request, oracle_robot):
+    return oracle_robot(request.param).robot
 
 
 def states(robot, count=STATES):

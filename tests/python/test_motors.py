@@ -50,11 +50,12 @@ def rigid_mass_matrix(robot, q):
 
 # ---- Pinocchio with armature as oracle ----
 
-def oracle_pair(xml, oracle, locked=(), gravity=(0.0, 0.0, -9.81), seed=0):
-    robot = rd.Robot.from_urdf(xml, locked_joints=locked, gravity=gravity)
+def with_rotors(made, seed):
+    """(robot, Pinocchio oracle): random rotors on the robot, their I_m n_r^2 as the oracle's armature."""
+    robot = made.robot
     I_m, n_r = rotor_parameters(robot.dof, seed)
     robot.set_motors(rotor_inertia=I_m, gear_ratio=n_r)
-    pin = oracle.from_xml(xml, robot, locked)
+    pin = made.pinocchio()
     armature = np.zeros(pin.model.nv)
     armature[pin.idx_v] = I_m * n_r**2
     pin.model.armature = armature
@@ -65,12 +66,11 @@ ORACLE_CASES = [(3, 0, False), (6, 1, False), (8, 0, True), (12, 1, True)]
 
 
 @pytest.fixture(params=["panda", *ORACLE_CASES], ids=str)
-def pair(request, oracle, panda_urdf, panda_fingers, random_robot_urdf):
+def pair(request, oracle_robot):
     if request.param == "panda":
-        return oracle_pair(panda_urdf.read_text(), oracle, panda_fingers, seed=1)
+        return with_rotors(oracle_robot("panda"), seed=1)
     n, seed, branched = request.param
-    gravity = random_gravity(np.random.default_rng([n, seed]))
-    return oracle_pair(random_robot_urdf(n, seed, branched), oracle, gravity=gravity, seed=n)
+    return with_rotors(oracle_robot(request.param, gravity=random_gravity(np.random.default_rng([n, seed]))), seed=n)
 
 
 def test_rotor_terms_match_pinocchio_armature(pair, assert_close):
@@ -160,8 +160,8 @@ def test_motor_side_equation_of_math_md(pair):
         np.testing.assert_allclose(lhs, robot.motor_torque(tau), rtol=1e-10, atol=1e-10 * np.abs(lhs).max())
 
 
-def test_motor_side_search_brackets_every_sample(panda_urdf, panda_fingers):
-    robot = rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
+def test_motor_side_search_brackets_every_sample(oracle_robot):
+    robot = oracle_robot("panda").robot
     robot.set_motors(rotor_inertia=1e-4, gear_ratio=[160, 160, 160, 160, 100, 100, 100])
     side = robot.motor_side(samples=300)
     lower, upper = robot.limits.lower, robot.limits.upper

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import robodyn as rd
-from random_urdf import CASES, case_id, random_gravity, random_state
+from random_urdf import CASES, case_id, random_state
 
 # each quantity with the state entries it takes, in order
 ARGUMENTS = {
@@ -32,23 +32,11 @@ class Pair:
         return [random_state(self.robot, rng) for _ in range(count)]
 
 
-def real_pair(urdf, locked, oracle):
-    robot = rd.Robot.from_urdf(urdf, locked_joints=locked)
-    return Pair(robot, oracle.from_xml(urdf.read_text(), robot, locked), seed=len(robot.joint_names))
-
-
-def random_pair(xml, case, oracle):
-    robot = rd.Robot.from_urdf(xml, gravity=random_gravity(np.random.default_rng([*case, 1])))
-    return Pair(robot, oracle.from_xml(xml, robot), seed=[*case, 2])
-
-
-@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=lambda p: p if isinstance(p, str) else case_id(p))
-def pair(request, oracle, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf):
-    if request.param == "panda":
-        return real_pair(panda_urdf, panda_fingers, oracle)
-    if request.param == "ur5":
-        return real_pair(ur5_urdf, (), oracle)
-    return random_pair(random_robot_urdf(*request.param), request.param, oracle)
+@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=case_id)
+def pair(request, oracle_robot):
+    made = oracle_robot(request.param)
+    seed = len(made.robot.joint_names) if isinstance(request.param, str) else [*request.param, 2]
+    return Pair(made.robot, made.pinocchio(), seed)
 
 
 def stacked(states):

@@ -7,29 +7,17 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import robodyn as rd
-from random_urdf import case_id, random_gravity, random_state
+from random_urdf import case_id, random_state
 
 CASES = [(n, seed, branched) for n in (1, 2, 5, 12, 30) for branched in (False, True) for seed in (0,)]
 # Pinocchio's parameter k of a body is robodyn's PIN_ORDER[k]: [m, mc, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]
 PIN_ORDER = [0, 1, 2, 3, 4, 5, 7, 6, 8, 9]
 
 
-def load(request, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf):
-    """(robot, URDF text, locked joints) of a fixture parameter."""
-    if request.param == "panda":
-        return rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers), panda_urdf.read_text(), panda_fingers
-    if request.param == "ur5":
-        return rd.Robot.from_urdf(ur5_urdf), ur5_urdf.read_text(), ()
-    xml = random_robot_urdf(*request.param)
-    gravity = random_gravity(np.random.default_rng([*request.param, 1]))
-    return rd.Robot.from_urdf(xml, gravity=gravity), xml, ()
-
-
-@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=lambda p: p if isinstance(p, str) else case_id(p))
-def pair(request, oracle, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf):
-    robot, xml, locked = load(request, panda_urdf, panda_fingers, ur5_urdf, random_robot_urdf)
-    return robot, oracle.from_xml(xml, robot, locked)
+@pytest.fixture(scope="module", params=["panda", "ur5", *CASES], ids=case_id)
+def pair(request, oracle_robot):
+    made = oracle_robot(request.param)
+    return made.robot, made.pinocchio()
 
 
 def states(robot, seed=0, count=3):
@@ -55,14 +43,14 @@ def test_y_pi_is_inverse_dynamics(pair, assert_close):
     check_identity(pair[0], assert_close, "regressor @ inertial_parameters")
 
 
-def test_mapped_model_with_rotor_bodies(panda_urdf, panda_fingers, assert_close):
-    panda = rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
+def test_mapped_model_with_rotor_bodies(oracle_robot, assert_close):
+    panda = oracle_robot("panda").robot
     robot = panda.with_rotor_bodies(np.full(7, 1e-4), np.linspace(50.0, 100.0, 7), rotor_mass=0.3)
     check_identity(robot, assert_close, "regressor @ inertial_parameters (rotor bodies)")
 
 
-def test_motors_are_not_in_the_regressor(panda_urdf, panda_fingers, assert_close):
-    robot = rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
+def test_motors_are_not_in_the_regressor(oracle_robot, assert_close):
+    robot = oracle_robot("panda").robot
     x = states(robot)[0]
     Y, pi = robot.regressor(x["q"], x["qd"], x["qdd"]), robot.inertial_parameters()
     robot.set_motors(np.full(robot.dof, 0.01), 50.0)

@@ -12,7 +12,7 @@ import pinocchio as pin
 import pytest
 
 import robodyn as rd
-from random_urdf import case_id, random_gravity, random_state, random_urdf
+from random_urdf import case_id, random_state, random_urdf
 
 CASES = [(n, 0, branched) for n in (1, 2, 5, 9, 16, 30) for branched in (False, True)]
 H = 1e-6  # central-difference step along qd
@@ -36,15 +36,12 @@ def pin_jacobian_time_variation(oracle, q, qd, frame):
     return oracle.ours(np.reshape(dJ, (6, model.nv)))
 
 
-@pytest.fixture(scope="module", params=["panda", *CASES], ids=lambda p: p if isinstance(p, str) else case_id(p))
-def pair(request, oracle, panda_urdf, panda_fingers, random_robot_urdf):
+@pytest.fixture(scope="module", params=["panda", *CASES], ids=case_id)
+def pair(request, oracle_robot):
     """(robot, Pinocchio oracle, rng) of the Panda or a seeded random tree with random gravity."""
-    if request.param == "panda":
-        robot = rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
-        return robot, oracle.from_xml(panda_urdf.read_text(), robot, panda_fingers), np.random.default_rng(3)
-    xml = random_robot_urdf(*request.param)
-    robot = rd.Robot.from_urdf(xml, gravity=random_gravity(np.random.default_rng([*request.param, 1])))
-    return robot, oracle.from_xml(xml, robot), np.random.default_rng([*request.param, 5])
+    made = oracle_robot(request.param)
+    rng = np.random.default_rng(3 if request.param == "panda" else [*request.param, 5])
+    return made.robot, made.pinocchio(), rng
 
 
 def test_jdot_qd_against_pinocchio(pair, assert_close):
@@ -105,9 +102,9 @@ def test_jdot_behind_a_coordinate_map(build, assert_close):
 
 # ---- task-space dynamics ----
 
-def redundant_cases(panda_urdf, panda_fingers, random_robot_urdf):
+def redundant_cases(oracle_robot, random_robot_urdf):
     """(robot, rows) with more joints than task rows."""
-    panda = rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
+    panda = oracle_robot("panda").robot
     tree = rd.Robot.from_urdf(random_robot_urdf(9, 1, False))
     tree.end_effector = tree.body_names[-1]  # the chain's tip (its default is a leaf named tool0 on link0)
     return [(panda, None), (panda, "linear"), (tree, None), (rd.models.articulated_3r(), ("x", "z")),
@@ -121,8 +118,8 @@ def square_cases():
 
 
 @pytest.fixture(scope="module")
-def redundant(panda_urdf, panda_fingers, random_robot_urdf):
-    return redundant_cases(panda_urdf, panda_fingers, random_robot_urdf)
+def redundant(oracle_robot, random_robot_urdf):
+    return redundant_cases(oracle_robot, random_robot_urdf)
 
 
 def state(robot, seed):
