@@ -1,4 +1,4 @@
-"""Analysis of the dynamic model (MATH.md §1): inertial couplings, gravity structure, static
+"""Analysis of the dynamic model (docs/math.md §1): inertial couplings, gravity structure, static
 balancing and bounds on the dynamic terms.
 
 Structure is decided from derivatives at generic configurations. Every entry of M(q) and g(q) is
@@ -72,7 +72,7 @@ def _entry(name: str, depends_on: set, is_zero: bool) -> str:
 @dataclass(frozen=True)
 class CouplingStructure:
     """Which coordinates each entry of M(q) depends on (0-based indices), and which entries are
-    identically zero or constant. str() prints the lecture's table (upper triangle; "." below the
+    identically zero or constant. str() prints De Luca's table (upper triangle; "." below the
     diagonal, M being symmetric)."""
 
     depends_on: list      # depends_on[i][j]: set of k with dM_ij/dq_k not identically zero
@@ -98,7 +98,7 @@ class CouplingStructure:
 
 
 def coupling_structure(robot: Robot, samples: int = 8, seed: int = 0) -> CouplingStructure:
-    """The inertial-coupling structure of M(q) (MATH.md §1, the lecture's first slide).
+    """The inertial-coupling structure of M(q) (docs/math.md §1, the lecture's first slide).
 
     dM/dq_k is evaluated at `samples` random configurations (generic_configurations) with the
     analytic Mdot(q, e_k). M_ij depends on q_k when |dM_ij/dq_k| exceeds RELATIVE_TOLERANCE *
@@ -214,7 +214,7 @@ def carried_moment(robot: Robot, link: str, q: np.ndarray) -> np.ndarray:
 def counterweight(robot: Robot, link: str, direction=None, distance: Optional[float] = None,
                   mass: Optional[float] = None, samples: int = 4, seed: int = 0) -> Counterweight:
     """The point mass on `link` that brings the combined CoM of everything its joint carries onto
-    the joint axis (static balancing by the distribution of masses, MATH.md §1): the gravity
+    the joint axis (static balancing by the distribution of masses, docs/math.md §1): the gravity
     torque of that joint then no longer depends on the configuration of what it carries, and
     vanishes when the joint carries only balanced links.
 
@@ -247,7 +247,7 @@ def counterweight(robot: Robot, link: str, direction=None, distance: Optional[fl
     return Counterweight(link, float(moment / r), r * u)
 
 
-# ---- bounds on the dynamic terms (MATH.md §1, "Bounds") ----
+# ---- bounds on the dynamic terms (docs/math.md §1, "Bounds") ----
 @dataclass(frozen=True)
 class Bound:
     """One constant of the lecture's bounds: `estimate` found by a global search and attained at

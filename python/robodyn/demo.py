@@ -1,13 +1,13 @@
 """The lecture's time-scaling example end to end (`robodyn demo`).
 
 De Luca, Robotics 2, "Dynamic model of robots", numerical example: the planar 2R under gravity
-(rd.models.planar_2r(), MATH.md §1) moves rest to rest with cubic polynomials from the downward
+(rd.models.planar_2r(), docs/math.md §1) moves rest to rest with cubic polynomials from the downward
 equilibrium q = (-pi/2, 0) to q = (0, pi/2) (link 1 horizontal, link 2 upward) in T = 0.5 s,
 under torque limits tau_max = (20, 10) N m (the lecture gives none). The demo
 
 1. computes q, qd, qdd, tau and g along the cubic (the lecture's figures),
 2. detects the violated limits,
-3. finds the minimal uniform time scaling k (MATH.md §4) and the scaled torques
+3. finds the minimal uniform time scaling k (docs/math.md §4) and the scaled torques
    tau_s = (tau - g)/k^2 + g, plotted over the original (gravity does not scale),
 4. solves the minimum-time motion and the minimum-energy motion of the scaled cubic's duration
    (rd.optimal), and tabulates duration and energy E = int tau^T tau dt of every motion,
@@ -266,7 +266,7 @@ def run(out_dir: Any = "demo", nodes: int = 81, energy_duration: Optional[float]
 def _write_report(out: Path, report: DemoReport, body: list, table: list) -> None:
     figures = [f"![{name}]({name})" for name in report.files]
     text = (["# robodyn demo: uniform time scaling and optimal motion of the planar 2R", "",
-             "The lecture's numerical example (De Luca, Robotics 2, \"Dynamic model of robots\"): MATH.md §4, "
+             "The lecture's numerical example (De Luca, Robotics 2, \"Dynamic model of robots\"): docs/math.md §4, "
              "docs/optimal_motion.md.", "", "## Summary", ""]
             + [f"- {line.strip()}" for line in body] + ["", "## Durations and energies", ""] + table
             + ["", "E = int tau^T tau dt, max abs tau over 501 samples of each motion. The scaled cubic is the cubic "

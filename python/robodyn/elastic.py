@@ -1,4 +1,4 @@
-"""Motor rotors as bodies, and robots with elastic joints (MATH.md §2-3).
+"""Motor rotors as bodies, and robots with elastic joints (docs/math.md §2-3).
 
 ``with_rotor_bodies(robot, ...)`` gives the exact rotor model: rotor i is a body carried by link
 i-1 (or the base), spinning n_r,i qd_i about joint axis i, so that the kinetic energy keeps the
@@ -257,7 +257,7 @@ class ElasticJointRobot:
         raise ValueError(f"no static equilibrium found for {what}: Newton's method did not converge "
                          f"(|residual| = {np.linalg.norm(residual(q)):.3e})")
 
-    # ---- linearization (MATH.md §3-4) ----
+    # ---- linearization (docs/math.md §3-4) ----
 
     def _coupling(self, gains: np.ndarray) -> np.ndarray:
         """[[G, -G], [-G, G]], G = diag(gains): the springs' (or dampers') matrix on (q, theta)."""

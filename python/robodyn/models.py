@@ -2,7 +2,7 @@
 example-robot-data package is installed, its arms by name (:data:`EXAMPLE_ROBOTS`).
 
 Every builder returns a :class:`robodyn.Robot` whose ``name`` is its built-in name. Planar models
-move in the vertical x-y plane with gravity along -y and q = 0 stretched along +x (DESIGN.md §4);
+move in the vertical x-y plane with gravity along -y and q = 0 stretched along +x (docs/design.md §4);
 spatial arms have gravity along -z. ``get(name, **kwargs)`` builds or loads a model by name and
 ``names()`` lists them.
 """
@@ -84,7 +84,7 @@ def planar(lengths, masses, com=None, inertia=None, g0=9.81):
     +x. ``com[i]`` is the distance of its CoM from joint i along the link (default l_i/2) and
     ``inertia[i]`` its moment of inertia about the CoM normal to the plane (default a uniform
     thin rod, m_i l_i^2/12); the full tensor is that of a thin rod along x, diag(0, I, I). Joint
-    angles are relative (DH), as in the lecture's 2R arm (MATH.md §1). The frame ``tool`` sits at
+    angles are relative (DH), as in the lecture's 2R arm (docs/math.md §1). The frame ``tool`` sits at
     the tip of the last link and is the end effector.
     """
     l = _lengths(lengths)
@@ -108,13 +108,13 @@ def planar(lengths, masses, com=None, inertia=None, g0=9.81):
 
 
 def planar_2r(m1=2.0, m2=1.0, l1=0.5, l2=0.5, d1=None, d2=None, I1=None, I2=None, g0=9.81):
-    """The lecture's 2R arm in the vertical plane (MATH.md §1, "Canonical planar 2R").
+    """The lecture's 2R arm in the vertical plane (docs/math.md §1, "Canonical planar 2R").
 
     d_i: CoM distance from joint i (default l_i/2); I_i: inertia about the CoM normal to the plane
     (default thin rod m_i l_i^2/12). The defaults, uniform thin rods with m1 = 2 kg, m2 = 1 kg,
     l1 = l2 = 0.5 m and g0 = 9.81 m/s^2, reproduce the plots of the lecture's time-scaling example
     (De Luca, Robotics 2, "Dynamic model of robots"); they are inferred from the plots, not printed
-    there. The model is M = [[a1 + 2 a2 c2, a3 + a2 c2], [a3 + a2 c2, a3]] with a1..a5 of MATH.md.
+    there. The model is M = [[a1 + 2 a2 c2, a3 + a2 c2], [a3 + a2 c2, a3]] with a1..a5 of docs/math.md.
     """
     m = [_scalar("m1", m1, "positive"), _scalar("m2", m2, "positive")]
     l = [_scalar("l1", l1, "positive"), _scalar("l2", l2, "positive")]
@@ -128,7 +128,7 @@ def planar_2r(m1=2.0, m2=1.0, l1=0.5, l2=0.5, d1=None, d2=None, I1=None, I2=None
 
 # ---- the lecture's inertial-coupling examples ----
 def cartesian(m1=2.0, m2=1.0, g0=9.81):
-    """Cartesian PP robot of the lecture's inertial-coupling slide (MATH.md, "Inertial-coupling
+    """Cartesian PP robot of the lecture's inertial-coupling slide (docs/math.md, "Inertial-coupling
     structure"): joint 1 slides along x (horizontal), joint 2, carried by link 1, along y (up).
 
     Links are point masses m1, m2 (the rotational inertia of a body that only translates never

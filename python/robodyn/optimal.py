@@ -1,4 +1,4 @@
-"""Optimal point-to-point motion between rest configurations under torque limits (MATH.md §4):
+"""Optimal point-to-point motion between rest configurations under torque limits (docs/math.md §4):
 minimum time, and minimum energy E = int tau^T R tau dt for a given duration.
 
     mt = rd.optimal.minimum_time(robot, q_start, q_goal, tau_max)

@@ -2,7 +2,7 @@
 
     (M(q) + B_m) qdd + c(q, qd) + g(q) + tau_f(qd) = tau
 
-evaluated by the C++ core (MATH.md §1-2). B_m is the motors' reflected rotor inertia, tau_f the
+evaluated by the C++ core (docs/math.md §1-2). B_m is the motors' reflected rotor inertia, tau_f the
 joint friction; both are zero until set_motors / set_transmission / set_friction configure them.
 Every evaluation takes one sample, q of shape (N,), or a batch, q of shape (T, N) with one sample
 per row, evaluated in one C++ call with the GIL released.
@@ -42,7 +42,7 @@ class Limits(NamedTuple):
 
 class MotorSide(NamedTuple):
     """The inertia each motor sees, I_m,i + (Gamma^-T M(q) Gamma^-1)_ii (I_m,i + m_ii(q) / n_r,i^2
-    for plain gears, MATH.md §2), and its range over a box of configurations (an estimate)."""
+    for plain gears, docs/math.md §2), and its range over a box of configurations (an estimate)."""
 
     inertia: Optional[np.ndarray]    # (N,) at q, (T, N) for a batch; None when no q was given
     minimum: Optional[np.ndarray]    # (N,) smallest value found for each motor (None: no search)
@@ -75,7 +75,7 @@ class StictionResult(NamedTuple):
 
 
 class LinearizationTerms(NamedTuple):
-    """The lecture's matrices of the model linearized along (q_d, qd_d, qdd_d) (MATH.md §4),
+    """De Luca's matrices of the model linearized along (q_d, qd_d, qdd_d) (docs/math.md §4),
     M dqdd + C2 dqd + D dq = du: (N, N) each, or (T, N, N) for a batch."""
 
     M: np.ndarray   # M(q_d) + B_m
@@ -461,7 +461,7 @@ class Robot:
             raise ValueError(f"{name} must be finite")
         return t
 
-    # ---- motors and transmissions (MATH.md §2) ----
+    # ---- motors and transmissions (docs/math.md §2) ----
 
     def with_rotor_bodies(self, rotor_inertia: Any, gear_ratio: Any, rotor_mass: Any = 0.0,
                           rotor_transverse_inertia: Any = None) -> Robot:
@@ -569,7 +569,7 @@ class Robot:
 
     def motor_side(self, q: Any = None, search: bool = True, lower: Any = None, upper: Any = None,
                    samples: int = 1000, seed: int = 0) -> MotorSide:
-        """The inertia each motor sees (MATH.md §2): I_m,i + (Gamma^-T M(q) Gamma^-1)_ii, that is
+        """The inertia each motor sees (docs/math.md §2): I_m,i + (Gamma^-T M(q) Gamma^-1)_ii, that is
         I_m,i + m_ii(q) / n_r,i^2 for plain gears, at q ((N,) or (T, N); None: the range only) and,
         when `search`, its minimum and maximum over a box of configurations.
 
@@ -600,7 +600,7 @@ class Robot:
                 extreme[i] = scale * value
         return MotorSide(inertia, minimum, maximum, q_minimum, q_maximum)
 
-    # ---- joint friction (MATH.md §2) ----
+    # ---- joint friction (docs/math.md §2) ----
 
     def _friction_models(self, model: Any) -> list:
         """One friction kind name per joint from a name or a sequence of names."""
@@ -615,7 +615,7 @@ class Robot:
     def set_friction(self, viscous: Any = 0.0, coulomb: Any = 0.0, coulomb_negative: Any = None,
                      breakaway: Any = None, stribeck_velocity: Any = None, stribeck_exponent: Any = 2.0,
                      smoothing: Any = 0.0, model: Any = "static", sigma0: Any = None, sigma1: Any = None) -> None:
-        """Friction at every joint, opposing the joint velocity v (MATH.md §2); each parameter a
+        """Friction at every joint, opposing the joint velocity v (docs/math.md §2); each parameter a
         scalar or (N,), every level a magnitude >= 0. It replaces any friction set before (from
         the URDF too); set_friction() sets it to zero.
 
@@ -827,7 +827,7 @@ class Robot:
         return self._evaluate(_core.frame_placement, _core.frame_placement_batch, q, self._frame_id(frame),
                               threads=threads)
 
-    # ---- task space and coordinate changes (MATH.md §4; robodyn.task_space) ----
+    # ---- task space and coordinate changes (docs/math.md §4; robodyn.task_space) ----
 
     def jdot_qd(self, q: Any, qd: Any, frame: Optional[str] = None, threads: Optional[int] = None) -> np.ndarray:
         """Jdot(q, qd) qd, (6,) or (T, 6): the classical acceleration [a; alpha] of the origin of
@@ -864,7 +864,7 @@ class Robot:
         """
         return _task_space.coordinate_change(self, f, q, qd, jdot, max_condition)
 
-    # ---- derivatives and linearization (MATH.md §4) ----
+    # ---- derivatives and linearization (docs/math.md §4) ----
 
     def inverse_dynamics_derivatives(self, q: Any, qd: Any, qdd: Any, threads: Optional[int] = None) -> tuple:
         """(dtau_dq, dtau_dqd) of inverse_dynamics at (q, qd, qdd): (N, N) each, or (T, N, N) for a
@@ -894,7 +894,7 @@ class Robot:
         return q, qd, qdd
 
     def linearize(self, q: Any, qd: Any = None, qdd: Any = None, threads: Optional[int] = None) -> tuple:
-        """(A, B) of the state equation of x = [q, qd] linearized along (q, qd, qdd) (MATH.md §4):
+        """(A, B) of the state equation of x = [q, qd] linearized along (q, qd, qdd) (docs/math.md §4):
 
             A = [[0, I], [-M^-1 D, -M^-1 C2]],  B = [[0], [M^-1]],  D = dtau/dq, C2 = dtau/dqd,
 

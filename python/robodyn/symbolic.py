@@ -2,7 +2,7 @@
 
 A :class:`Description` lists the bodies of a robot as SymPy expressions in the joint coordinates
 q: each body's mass, CoM position p_c(q) and orientation R(q) in the base frame, and its inertia
-tensor about the CoM in its own frame. :func:`lagrangian` derives from it (MATH.md §1)
+tensor about the CoM in its own frame. :func:`lagrangian` derives from it (docs/math.md §1)
 
     T = 1/2 qd^T M(q) qd,   M = sum_b m_b J_v,b^T J_v,b + J_w,b^T I_b J_w,b,
     U = -sum_b m_b g^T p_c,b,   g(q) = (dU/dq)^T,

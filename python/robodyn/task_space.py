@@ -1,4 +1,4 @@
-"""Task-space dynamics of a frame and coordinate changes p = f(q) (MATH.md §4).
+"""Task-space dynamics of a frame and coordinate changes p = f(q) (docs/math.md §4).
 
 Task space (operational space) of the origin of a frame, with task rows x = S [p; phi] chosen
 from the 6 rows [linear; angular] of robot.jacobian (base coordinates), J = S J_6:

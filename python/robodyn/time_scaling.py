@@ -1,4 +1,4 @@
-"""Uniform time scaling of a motion under torque limits (MATH.md §4, the lecture's "inverse
+"""Uniform time scaling of a motion under torque limits (docs/math.md §4, De Luca's "inverse
 dynamics under uniform time scaling").
 
 Executing q_d(t), t in [0, T], along r = k t (k > 1 slower, T' = k T) divides the velocities by

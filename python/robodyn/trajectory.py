@@ -1,4 +1,4 @@
-"""Joint-space trajectories between rest configurations (MATH.md §4).
+"""Joint-space trajectories between rest configurations (docs/math.md §4).
 
     traj = rd.trajectory.cubic(q0, q1, duration=0.5)     # also quintic, trapezoidal
     q, qd, qdd = traj.sample(t)                           # t scalar: (N,) each; t (T,): (T, N) each
@@ -57,7 +57,7 @@ class Trajectory:
         return np.linspace(0.0, self.duration, int(samples))
 
     def scaled(self, k: float) -> ScaledTrajectory:
-        """The same path in k times the time (MATH.md §4): q_s(t) = q(t / k), duration k T;
+        """The same path in k times the time (docs/math.md §4): q_s(t) = q(t / k), duration k T;
         velocities scale by 1/k, accelerations by 1/k^2 (k > 1 slows down)."""
         return ScaledTrajectory(self, k)
 
