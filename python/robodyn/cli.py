@@ -438,7 +438,7 @@ def _values(text, name, n, repeat=True):
 
 
 def motion_task(args, robot):
-    """(q0, q1, duration, tau_max) of a motion command. planar_2r defaults to the lecture's task
+    """(q0, q1, duration, tau_max) of a motion command. planar_2r defaults to De Luca's task
     (robodyn.demo.LECTURE); other robots start at home, need --q1, last 1 s and use their effort
     limits (tau_max None when some are unknown)."""
     from .demo import LECTURE
