@@ -103,8 +103,8 @@ def test_motors_of_the_rigid_robot_are_replaced(assert_close):
 
 # ---- energy balance ----
 @pytest.fixture(scope="module")
-def panda(panda_urdf, panda_fingers):
-    return rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
+def panda(oracle_robot):
+    return oracle_robot("panda").robot
 
 
 def test_reduced_model_decouples_its_motors(panda, random_robot_urdf, assert_close):

@@ -137,8 +137,8 @@ def test_exact_model_tends_to_the_reflected_inertia_approximation():
 
 
 @pytest.fixture(scope="module")
-def panda(panda_urdf, panda_fingers):
-    return rd.Robot.from_urdf(panda_urdf, locked_joints=panda_fingers)
+def panda(oracle_robot):
+    return oracle_robot("panda").robot
 
 
 def test_panda_inertia_is_quadratic_in_the_gear_ratios(panda, assert_close):
