@@ -246,7 +246,7 @@ def frame_parents(robot, tree=None):
     """{frame: its parent frame} for every frame but the base. From the URDF's joints when the
     robot came from a URDF file (`tree`, a UrdfTree); else from the model's body tree (its parent
     bodies and the body each frame is welded to), where a frame welded to a body hangs off it."""
-    model = robot._model
+    model = robot.model
     frames, body_of, parent_body = model.frame_names, model.frame_bodies, model.parents
     if tree is not None:
         return {f: tree.parent[f] for f in frames[1:] if tree.parent.get(f) in frames}

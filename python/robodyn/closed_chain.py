@@ -20,10 +20,9 @@ from typing import Any, Optional, Sequence
 import numpy as np
 
 from . import _core
-from . import parallel as _parallel
 from ._arrays import real_array, require_finite, samples
 from ._names import unknown
-from .robot import Robot
+from ._system import System
 
 __all__ = ["ClosedChainRobot"]
 
@@ -45,7 +44,7 @@ def _directions(spec: Any, where: str) -> np.ndarray:
     return D
 
 
-class ClosedChainRobot:
+class ClosedChainRobot(System):
     """A closed kinematic chain: the tree `tree` (a Robot, copied) closed by `loops`.
 
     loops: a sequence of (frame_a, frame_b) or (frame_a, frame_b, directions): the origins of
@@ -64,16 +63,17 @@ class ClosedChainRobot:
     Robot's: None is the default of robodyn.set_num_threads; the results do not depend on it).
     """
 
-    def __init__(self, tree: Robot, loops: Sequence, actuated: Optional[Sequence] = None,
+    _Workspace = _core.ClosedChainData
+
+    def __init__(self, tree: Any, loops: Sequence, actuated: Optional[Sequence] = None,
                  q_guess: Any = None, alpha: float = 10.0, beta: float = 10.0, tolerance: float = 1e-12,
                  max_iterations: int = 50) -> None:
-        model = tree._model
+        model = tree.model
         constraints = [self._loop(model, loop, k) for k, loop in enumerate(loops)]
         indices = self._actuated(tree, actuated)
         options = _core.ClosedChainOptions(float(alpha), float(beta), float(tolerance), int(max_iterations))
-        self._chain = _core.ClosedChain(model, constraints, indices, options)
-        self._data = _core.ClosedChainData(self._chain)
-        self.tree = Robot._from_model(self._chain.model)
+        super().__init__(_core.ClosedChain(model, constraints, indices, options))
+        self.tree = type(tree).from_model(self.chain.model)
         self.q_guess = np.zeros(self.tree_dof) if q_guess is None else q_guess
 
     @staticmethod
@@ -88,9 +88,9 @@ class ClosedChainRobot:
         return _core.LoopConstraint(model.frame_id(loop[0]), model.frame_id(loop[1]), D)
 
     @staticmethod
-    def _actuated(tree: Robot, actuated: Optional[Sequence]) -> list:
+    def _actuated(tree: Any, actuated: Optional[Sequence]) -> list:
         if actuated is None:
-            return list(_core.base_coordinates(tree._model))
+            return list(_core.base_coordinates(tree.model))
         names = tree.joint_names
         indices = []
         for a in actuated:
@@ -105,32 +105,38 @@ class ClosedChainRobot:
     # ---- description ----
 
     @property
+    def chain(self) -> _core.ClosedChain:
+        """The C++ closed chain (robodyn._core.ClosedChain: the tree's model, the loops, the
+        actuated coordinates), for robodyn._core's functions. Read it only."""
+        return self._model
+
+    @property
     def name(self) -> str:
         return self.tree.name
 
     @property
     def dof(self) -> int:
         """n_a, the independent (actuated) coordinates."""
-        return self._chain.dof
+        return self.chain.dof
 
     @property
     def tree_dof(self) -> int:
         """N, the coordinates of the tree."""
-        return self._chain.tree_dof
+        return self.chain.tree_dof
 
     @property
     def constraints(self) -> int:
         """m = N - n_a, the loop-closure equations."""
-        return self._chain.constraints
+        return self.chain.constraints
 
     @property
     def actuated(self) -> list:
         """Indices of the actuated coordinates in the tree's q."""
-        return list(self._chain.actuated)
+        return list(self.chain.actuated)
 
     @property
     def passive(self) -> list:
-        return list(self._chain.passive)
+        return list(self.chain.passive)
 
     @property
     def joint_names(self) -> list:
@@ -146,12 +152,12 @@ class ClosedChainRobot:
     def loops(self) -> list:
         """(frame_a, frame_b, directions (k, 3)) per loop, the directions as the core uses them."""
         names = self.tree.frame_names
-        return [(names[l.frame_a], names[l.frame_b], l.directions) for l in self._chain.loops]
+        return [(names[l.frame_a], names[l.frame_b], l.directions) for l in self.chain.loops]
 
     @property
     def baumgarte(self) -> tuple:
         """(alpha, beta) of the stabilisation phi'' + 2 alpha phi' + beta^2 phi = 0."""
-        return self._chain.options.alpha, self._chain.options.beta
+        return self.chain.options.alpha, self.chain.options.beta
 
     @property
     def q_guess(self) -> np.ndarray:
@@ -180,14 +186,7 @@ class ClosedChainRobot:
         return (f"ClosedChainRobot(name={self.name!r}, dof={self.dof}, tree_dof={self.tree_dof}, "
                 f"actuated={self.joint_names})")
 
-    # ---- evaluation ----
-
-    def _evaluate(self, single: Any, batch: Any, x: Any, *args: Any, threads: Optional[int] = None) -> Any:
-        """single(chain, data, x, ...) for (n,), batch(chain, x, ...) for (T, n) in `threads` threads
-        (None: the default of robodyn.parallel)."""
-        if np.ndim(x) != 2:
-            return single(self._chain, self._data, x, *args)
-        return _parallel.run_batch(batch, threads, self._chain, x, *args)
+    # ---- evaluation (System._evaluate: single(chain, workspace, x, ...) or batch(chain, X, ...)) ----
 
     def _rest(self, q_act: Any) -> np.ndarray:
         """Zero velocities (n_a,) or (T, n_a) for q_act: of the right size, so that errors name q_act."""
@@ -227,9 +226,9 @@ class ClosedChainRobot:
         """(qdd, loop forces) of the tree at any state (q, qd) under tau_act: qdd (N,) and lambda (m,)
         with M qdd + h = S tau_a + K^T lambda and K qdd = -Kdot qd - 2 alpha K qd - beta^2 phi (KKT,
         Baumgarte). What simulate integrates. Batches (T, N) give qdd only."""
-        if np.ndim(q) == 2:
-            return self._evaluate(None, _core.closed_chain_dynamics_batch, q, qd, tau_act, threads=threads)
-        qdd = _core.closed_chain_dynamics(self._chain, self._data, q, qd, tau_act)
+        if not self._single(q):
+            return self._batch(_core.closed_chain_dynamics_batch, threads, q, qd, tau_act)
+        qdd = _core.closed_chain_dynamics(self.chain, self._data, q, qd, tau_act)
         return qdd, self._data.loop_forces
 
     def energy(self, x: Any, threads: Optional[int] = None) -> Any:

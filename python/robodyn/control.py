@@ -19,6 +19,9 @@ x = [q, qd] (+ the LuGre states z), the elastic state x = [q, theta, qd, thetad]
 
 lqr(A, B, Q, R) gives the LQR gain K of a linearized model (Robot.linearize, ElasticJointRobot.linearize).
 
+Each controller's build(system, t_final) gives the C++ controller (robodyn._core.Controller) of its
+law for `system` over [0, t_final], checking its gains and references; simulate calls it.
+
 A Python function f(t, x) -> tau passed as ``control`` works as well; it is called with the GIL
 at every stage and is much slower.
 """
@@ -61,7 +64,7 @@ class PD:
     def __init__(self, Kp: Any, Kd: Any, q_ref: Any) -> None:
         self.Kp, self.Kd, self.q_ref = Kp, Kd, q_ref
 
-    def _build(self, system: Any, t_final: float) -> _core.Controller:
+    def build(self, system: Any, t_final: float) -> _core.Controller:
         N = _rigid(system, type(self).__name__).dof
         return _core.PD(_gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), finite_vector(self.q_ref, "q_ref", N))
 
@@ -70,10 +73,10 @@ class PDGravity(PD):
     """tau = Kp (q_ref - q) - Kd qd + g(q) (a Robot): q_ref is globally asymptotically stable
     without friction for positive definite Kp, Kd."""
 
-    def _build(self, system: Any, t_final: float) -> _core.Controller:
+    def build(self, system: Any, t_final: float) -> _core.Controller:
         robot = _rigid(system, "PDGravity")
         N = robot.dof
-        return _core.PDGravity(robot._model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N),
+        return _core.PDGravity(robot.model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N),
                                finite_vector(self.q_ref, "q_ref", N))
 
 
@@ -86,14 +89,14 @@ class ComputedTorque:
     def __init__(self, Kp: Any, Kd: Any, t: Any, q: Any, qd: Any, qdd: Any) -> None:
         self.Kp, self.Kd, self.t, self.q, self.qd, self.qdd = Kp, Kd, t, q, qd, qdd
 
-    def _build(self, system: Any, t_final: float) -> _core.Controller:
+    def build(self, system: Any, t_final: float) -> _core.Controller:
         robot = _rigid(system, "ComputedTorque")
         N = robot.dof
         t = real_array(self.t, "t")
         if t.ndim != 1:
             raise ValueError(f"t has shape {t.shape}, expected (T,)")
         require_finite(t, "t")
-        return _core.ComputedTorque(robot._model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), t, self.q,
+        return _core.ComputedTorque(robot.model, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), t, self.q,
                                     self.qd, self.qdd)
 
 
@@ -105,11 +108,11 @@ class ElasticPD:
     def __init__(self, Kp: Any, Kd: Any, q_ref: Any) -> None:
         self.Kp, self.Kd, self.q_ref = Kp, Kd, q_ref
 
-    def _build(self, system: Any, t_final: float) -> _core.Controller:
+    def build(self, system: Any, t_final: float) -> _core.Controller:
         if not isinstance(system, ElasticJointRobot):
             raise ValueError("ElasticPD controls an ElasticJointRobot")
         N = system.dof
-        return _core.ElasticPD(system._core_model, system._elastic, _gain("Kp", self.Kp, N),
+        return _core.ElasticPD(system.model.model, system.elastic_joints, _gain("Kp", self.Kp, N),
                                _gain("Kd", self.Kd, N), finite_vector(self.q_ref, "q_ref", N))
 
 
@@ -120,7 +123,7 @@ class OpenLoop:
     def __init__(self, tau: Any, t: Optional[Any] = None, zero_order_hold: bool = False) -> None:
         self.tau, self.t, self.zero_order_hold = tau, t, zero_order_hold
 
-    def _build(self, system: Any, t_final: float) -> _core.Controller:
+    def build(self, system: Any, t_final: float) -> _core.Controller:
         tau = real_array(self.tau, "tau")
         if tau.ndim != 2 or tau.shape[1] != system.dof:
             raise ValueError(f"open-loop tau has shape {tau.shape}, expected (T, {system.dof})")
@@ -139,7 +142,7 @@ class StateFeedback:
     def __init__(self, K: Any, x_ref: Any, u_ref: Optional[Any] = None) -> None:
         self.K, self.x_ref, self.u_ref = K, x_ref, u_ref
 
-    def _build(self, system: Any, t_final: float) -> _core.Controller:
+    def build(self, system: Any, t_final: float) -> _core.Controller:
         N = _rigid(system, "StateFeedback").dof
         K = real_array(self.K, "K")
         if K.shape != (N, 2 * N) or not np.all(np.isfinite(K)):

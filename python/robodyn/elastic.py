@@ -21,8 +21,9 @@ from typing import Any, Callable, NamedTuple, Optional
 import numpy as np
 
 from . import _core
-from . import parallel as _parallel
-from ._arrays import finite_vector, real_array, require_finite
+from ._arrays import finite_vector, per_joint, real_array, require_finite
+from ._motors import gear_ratios, rotor_bodies
+from ._system import System
 from .robot import Robot
 
 __all__ = ["ElasticJointRobot", "Equilibrium", "with_rotor_bodies"]
@@ -30,51 +31,11 @@ __all__ = ["ElasticJointRobot", "Equilibrium", "with_rotor_bodies"]
 _MODELS = ("reduced", "complete")
 
 
-def _per_joint(name: str, value: Any, n: int) -> np.ndarray:
-    """`value` as a float array of n entries; a scalar is repeated."""
-    v = real_array(value, name)
-    if v.ndim == 0:
-        return np.full(n, float(v))
-    if v.shape != (n,):
-        raise ValueError(f"{name} must be a scalar or have one entry per joint ({n}), got shape {v.shape}")
-    return v
-
-
-def _nonzero_gear_ratio(robot: Robot, gear_ratio: Any) -> np.ndarray:
-    n = _per_joint("gear_ratio", gear_ratio, robot.dof)
-    for i in np.flatnonzero(n == 0.0):
-        raise ValueError(f"gear_ratio of joint '{robot.joint_names[i]}' must be non-zero, got 0")
-    return n
-
-
-def _rotor_parameters(robot: Robot, rotor_inertia: Any, rotor_mass: Any, rotor_transverse_inertia: Any) -> tuple:
-    """I_m, mass and transverse inertia (N,) each; the transverse inertia defaults to I_m / 2 (a thin disc)."""
-    n = robot.dof
-    I_m = _per_joint("rotor_inertia", rotor_inertia, n)
-    mass = _per_joint("rotor_mass", rotor_mass, n)
-    transverse = I_m / 2.0 if rotor_transverse_inertia is None else _per_joint(
-        "rotor_transverse_inertia", rotor_transverse_inertia, n)
-    return I_m, mass, transverse
-
-
 def with_rotor_bodies(robot: Robot, rotor_inertia: Any, gear_ratio: Any, rotor_mass: Any = 0.0,
                       rotor_transverse_inertia: Any = None) -> Robot:
-    """A new Robot whose motor rotors are bodies: the exact rotor kinetic energy.
-
-    Rotor i is carried by the parent of the body that q_i drives (body i, or on a robot with a
-    coordinate map the master joint of q_i; link i-1 or the base), centred at that joint's frame on
-    its axis, and turns n_r,i q_i about that axis: spin inertia ``rotor_inertia`` I_m,i
-    (before the gear), ``gear_ratio`` n_r,i (non-zero), ``rotor_mass`` and
-    ``rotor_transverse_inertia`` about a diameter (default I_m / 2, a thin disc; at least I_m / 2).
-    Each is a scalar or (N,). Compared with B_m = diag(I_m n_r^2), the inertia matrix gains the
-    coupling I_m,i n_r,i z_i . z_j between rotor i and every joint j before it, and the links the
-    rotors' mass and transverse inertia. The robot keeps its N coordinates; its motors, if
-    any, are not copied (the rotor bodies replace their B_m), its friction is.
-    """
-    I_m, mass, transverse = _rotor_parameters(robot, rotor_inertia, rotor_mass, rotor_transverse_inertia)
-    n = _nonzero_gear_ratio(robot, gear_ratio)
-    model = _core.with_rotor_bodies(robot._model, I_m, n, mass, transverse, _core.RotorCoordinates.Rigid)
-    return Robot._from_model(model)
+    """A new Robot whose motor rotors are bodies: the exact rotor kinetic energy
+    (Robot.with_rotor_bodies, which says where the rotors sit)."""
+    return robot.with_rotor_bodies(rotor_inertia, gear_ratio, rotor_mass, rotor_transverse_inertia)
 
 
 class Equilibrium(NamedTuple):
@@ -90,7 +51,7 @@ class Equilibrium(NamedTuple):
         return np.concatenate([self.q, self.theta, np.zeros(2 * self.q.size)])
 
 
-class ElasticJointRobot:
+class ElasticJointRobot(System):
     """A robot whose joints are elastic: N links, N motors, springs K and dampers D between them.
 
     robot: the rigid robot (its links: a fixed-base tree, with or without a coordinate map such as
@@ -111,36 +72,36 @@ class ElasticJointRobot:
     `threads` (as Robot's methods).
     """
 
+    _Workspace = _core.ElasticData
+
     def __init__(self, robot: Robot, stiffness: Any, motor_inertia: Any, damping: Any = None, model: str = "reduced",
                  gear_ratio: Any = None, rotor_mass: Any = None, rotor_transverse_inertia: Any = None) -> None:
         N = robot.dof
-        K = _per_joint("stiffness", stiffness, N)
-        B = _per_joint("motor_inertia", motor_inertia, N)
-        D = np.zeros(N) if damping is None else _per_joint("damping", damping, N)
+        K = per_joint(stiffness, "stiffness", N)
+        B = per_joint(motor_inertia, "motor_inertia", N)
+        D = np.zeros(N) if damping is None else per_joint(damping, "damping", N)
         if model == "reduced":
             rotor_options = {"gear_ratio": gear_ratio, "rotor_mass": rotor_mass,
                              "rotor_transverse_inertia": rotor_transverse_inertia}
             given = sorted(name for name, value in rotor_options.items() if value is not None)
             if given:
                 raise ValueError(f"{given} describe rotor bodies: they apply to model='complete' only")
-            core_model = _core.reduced_elastic_model(robot._model, B)
+            core_model = _core.reduced_elastic_model(robot.model, B)
         elif model == "complete":
             if gear_ratio is None:
                 raise ValueError("model='complete' needs gear_ratio: rotor i has spin inertia B_i / n_r,i^2")
-            n = _nonzero_gear_ratio(robot, gear_ratio)
-            I_m, mass, transverse = _rotor_parameters(robot, B / n**2, 0.0 if rotor_mass is None else rotor_mass,
-                                                      rotor_transverse_inertia)
-            core_model = _core.with_rotor_bodies(robot._model, I_m, n, mass, transverse, _core.RotorCoordinates.Free)
+            n = gear_ratios(gear_ratio, robot.joint_names)
+            core_model = rotor_bodies(robot.model, robot.joint_names, B / n**2, n,
+                                      0.0 if rotor_mass is None else rotor_mass, rotor_transverse_inertia,
+                                      _core.RotorCoordinates.Free)
         else:
             raise ValueError(f"model {model!r} is not one of {list(_MODELS)}")
-        self._elastic = _core.ElasticJoints(K, D)
-        self._core_model = core_model
-        self._data: Optional[_core.ElasticData] = None
+        super().__init__(core_model, _core.ElasticJoints(K, D))
         self._motor_inertia = B
         self._dof = N
         self.rigid = robot
         self.kind = model
-        self.model = Robot._from_model(core_model)
+        self.model = Robot.from_model(core_model)
 
     # ---- description ----
 
@@ -150,14 +111,20 @@ class ElasticJointRobot:
         return self._dof
 
     @property
+    def elastic_joints(self) -> _core.ElasticJoints:
+        """The C++ springs K and dampers D (robodyn._core.ElasticJoints) that robodyn._core's
+        elastic functions take after the model (``self.model.model``). Read it only."""
+        return self._parameters[0]
+
+    @property
     def stiffness(self) -> np.ndarray:
         """K (N,)."""
-        return self._elastic.stiffness
+        return self.elastic_joints.stiffness
 
     @property
     def damping(self) -> np.ndarray:
         """D (N,)."""
-        return self._elastic.damping
+        return self.elastic_joints.damping
 
     @property
     def motor_inertia(self) -> np.ndarray:
@@ -167,23 +134,8 @@ class ElasticJointRobot:
     def __repr__(self) -> str:
         return f"ElasticJointRobot(model={self.kind!r}, dof={self.dof}, rigid={self.rigid.name!r})"
 
-    def __getstate__(self) -> dict:
-        """What pickle keeps: the models and the springs, not the workspace (rebuilt on first use)."""
-        return {**self.__dict__, "_data": None}
-
-    # ---- evaluation: x (4N,) or a batch (T, 4N) evaluated in one C++ call ----
-
-    def _workspace(self) -> _core.ElasticData:
-        if self._data is None:
-            self._data = _core.ElasticData(self._core_model)
-        return self._data
-
-    def _evaluate(self, single: Callable, batch: Callable, x: Any, *args: Any, threads: Optional[int] = None) -> Any:
-        """single(model, data, elastic, x, ...) for x (4N,), batch(model, elastic, x, ...) for (T, 4N) in
-        `threads` threads (None: the default of robodyn.parallel)."""
-        if np.ndim(x) != 2:
-            return single(self._core_model, self._workspace(), self._elastic, x, *args)
-        return _parallel.run_batch(batch, threads, self._core_model, self._elastic, x, *args)
+    # ---- evaluation: x (4N,) or a batch (T, 4N) evaluated in one C++ call (System._evaluate:
+    # single(model, workspace, springs, x, ...), batch(model, springs, X, ...)) ----
 
     def dynamics(self, x: Any, tau: Any, threads: Optional[int] = None) -> np.ndarray:
         """xdot = [qd, thetad, qdd, thetadd] at x = [q, theta, qd, thetad] under motor torques tau:

@@ -16,11 +16,15 @@ from typing import Any, Callable, NamedTuple, Optional, Sequence
 
 import numpy as np
 
-from . import _core
+from . import _core, _mjcf
 from . import parallel as _parallel
-from ._arrays import real_array
-from .errors import ModelWarning
 from . import task_space as _task_space
+from ._arrays import per_joint, real_array, samples
+from ._motors import gear_ratios, rotor_bodies
+from ._names import unknown
+from ._system import System
+from .closed_chain import ClosedChainRobot
+from .errors import ModelWarning
 
 _JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic}
 _DH_CONVENTIONS = {"standard": _core.DHConvention.Standard, "modified": _core.DHConvention.Modified}
@@ -28,7 +32,6 @@ _LIMIT_DEFAULTS = {"lower": -np.inf, "upper": np.inf, "velocity": np.inf, "effor
 _DH_KEYS = {"a", "alpha", "d", "theta", "type", "mass", "com", "inertia", "limits"}
 _FRICTION_KINDS = {"static": _core.FrictionKind.Static, "lugre": _core.FrictionKind.LuGre}
 _FORWARD_METHODS = ("auto", "aba", "cholesky")
-_ndarray = np.ndarray
 
 
 class Limits(NamedTuple):
@@ -138,7 +141,7 @@ def _refine(f: Callable, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray) -
     return result.x, float(result.fun)
 
 
-class Robot:
+class Robot(System):
     """A fixed-base robot: a tree of bodies moved by revolute and prismatic joints.
 
     Build it empty and add bodies, or load it with from_urdf / from_dh. N = dof is the number of
@@ -149,21 +152,28 @@ class Robot:
     Robots pickle (the model travels, the workspace is rebuilt), for multiprocessing or Dask.
     """
 
+    _Workspace = _core.Data
+
     def __init__(self, gravity: Sequence[float] = (0.0, 0.0, -9.81), base: str = "base") -> None:
         """An empty tree with fixed base frame `base` and gravity (3,) in the base frame."""
         model = _core.Model(base)
         model.gravity = gravity
-        self._attach(model)
+        super().__init__(model)
 
     @classmethod
-    def _from_model(cls, model: _core.Model) -> Robot:
+    def from_model(cls, model: _core.Model) -> Robot:
+        """The robot of a C++ model (robodyn._core.Model, e.g. from robodyn._core.tree_model or
+        with_rotor_bodies), which it then owns: the model is not copied."""
         robot = cls.__new__(cls)
-        robot._attach(model)
+        System.__init__(robot, model)
         return robot
 
-    def _attach(self, model: _core.Model) -> None:
-        self._model = model
-        self._data: Optional[_core.Data] = None
+    @property
+    def model(self) -> _core.Model:
+        """The C++ model the robot evaluates, for robodyn._core's functions and for what Robot does
+        not wrap (frame_bodies, parents, is_tree, ...). Read it; change the robot through its
+        methods (add_body, set_motors, ...), which rebuild the workspace."""
+        return self._model
 
     @property
     def name(self) -> str:
@@ -173,12 +183,6 @@ class Robot:
     @name.setter
     def name(self, value: str) -> None:
         self._model.name = str(value)
-
-    def _workspace(self) -> _core.Data:
-        """The workspace of single-sample calls, built on first use after each model change."""
-        if self._data is None:
-            self._data = _core.Data(self._model)
-        return self._data
 
     # ---- building ----
 
@@ -243,12 +247,11 @@ class Robot:
             _warnings.warn(f"URDF {message}; loaded as written (from_urdf(..., strict=True) refuses it; "
                            "warnings.simplefilter('ignore', robodyn.ModelWarning) silences this)", ModelWarning,
                            stacklevel=2)
-        robot = cls._from_model(model)
+        robot = cls.from_model(model)
         if loops is None:
             if actuated is not None:
                 raise ValueError("from_urdf: actuated needs loops (a closed chain)")
             return robot
-        from .closed_chain import ClosedChainRobot
         return ClosedChainRobot(robot, loops, actuated)
 
     @classmethod
@@ -263,8 +266,7 @@ class Robot:
         effort limits. What robodyn does not model (other actuators, springs, tendons, ...) gives
         a robodyn.ModelWarning each; `strict=True` refuses it with a ValueError instead.
         """
-        from .mjcf import load
-        return load(path_or_xml, gravity=gravity, friction=friction, strict=strict)
+        return _mjcf.load(cls, path_or_xml, gravity, friction, strict)
 
     @classmethod
     def from_dh(cls, rows: Sequence[dict], convention: str = "standard",
@@ -279,7 +281,7 @@ class Robot:
         if convention not in _DH_CONVENTIONS:
             raise ValueError(f"DH convention {convention!r} is not one of {list(_DH_CONVENTIONS)}")
         dh_rows = [_dh_row(row, i) for i, row in enumerate(rows)]
-        return cls._from_model(_core.dh_build(dh_rows, _DH_CONVENTIONS[convention], gravity))
+        return cls.from_model(_core.dh_build(dh_rows, _DH_CONVENTIONS[convention], gravity))
 
     def to_urdf(self, path: Optional[str | os.PathLike] = None) -> str:
         """The robot as URDF text, also written to the file `path` when given.
@@ -422,11 +424,6 @@ class Robot:
     def __repr__(self) -> str:
         return f"Robot(name={self.name!r}, dof={self.dof}, end_effector={self.end_effector!r})"
 
-    def __getstate__(self) -> dict:
-        """What pickle keeps: the model (robodyn._core.Model pickles as robodyn's binary model
-        format, every field), not the workspace, which is rebuilt on first use."""
-        return {**self.__dict__, "_data": None}
-
     def save(self, path: str | os.PathLike) -> None:
         """Writes the model to the file `path` in robodyn's binary model format, which Robot.load
         and C++'s robodyn::load_model read back as the same model, bit for bit."""
@@ -436,51 +433,43 @@ class Robot:
     def load(cls, path: str | os.PathLike) -> Robot:
         """The robot saved in the file `path` by save() or C++'s robodyn::save_model (ValueError
         when the file cannot be read or does not hold a robodyn model)."""
-        return cls._from_model(_core.load_model(os.fspath(path)))
-
-    # ---- per-joint inputs ----
-
-    def _per_joint(self, value: Any, name: str) -> np.ndarray:
-        """`value` as a finite (N,) float array; a scalar is repeated."""
-        v = real_array(value, name)
-        if v.ndim == 0:
-            v = np.full(self.dof, float(v))
-        if v.shape != (self.dof,):
-            raise ValueError(f"{name} has shape {v.shape}, expected a scalar or ({self.dof},)")
-        if not np.all(np.isfinite(v)):
-            raise ValueError(f"{name} must be finite, got {v}")
-        return v
-
-    def _torques(self, tau: Any, name: str, size: Optional[int] = None) -> np.ndarray:
-        """`tau` as a finite (n,) or (T, n) float array, n = `size` (default N)."""
-        n = self.dof if size is None else size
-        t = real_array(tau, name)
-        if t.ndim not in (1, 2) or t.shape[-1] != n:
-            raise ValueError(f"{name} has shape {t.shape}, expected ({n},) or (T, {n})")
-        if not np.all(np.isfinite(t)):
-            raise ValueError(f"{name} must be finite")
-        return t
+        return cls.from_model(_core.load_model(os.fspath(path)))
 
     # ---- motors and transmissions (docs/math.md §2) ----
 
     def with_rotor_bodies(self, rotor_inertia: Any, gear_ratio: Any, rotor_mass: Any = 0.0,
                           rotor_transverse_inertia: Any = None) -> Robot:
         """A new Robot whose motor rotors are bodies: the exact rotor kinetic energy, gyroscopic
-        coupling included, where set_motors keeps only B_m (robodyn.elastic.with_rotor_bodies)."""
-        from .elastic import with_rotor_bodies
-        return with_rotor_bodies(self, rotor_inertia, gear_ratio, rotor_mass, rotor_transverse_inertia)
+        coupling included, where set_motors keeps only B_m.
 
-    def set_motors(self, rotor_inertia: Any, gear_ratio: Any = 1.0) -> None:
+        Rotor i is carried by the parent of the body that q_i drives (body i, or on a robot with a
+        coordinate map the master joint of q_i; link i-1 or the base), centred at that joint's frame
+        on its axis, and turns n_r,i q_i about that axis: spin inertia ``rotor_inertia`` I_m,i
+        (before the gear), ``gear_ratio`` n_r,i (non-zero), ``rotor_mass`` and
+        ``rotor_transverse_inertia`` about a diameter (default I_m / 2, a thin disc; at least I_m / 2).
+        Each is a scalar or (N,). Compared with B_m = diag(I_m n_r^2), the inertia matrix gains the
+        coupling I_m,i n_r,i z_i . z_j between rotor i and every joint j before it, and the links the
+        rotors' mass and transverse inertia. The robot keeps its N coordinates; its motors, if
+        any, are not copied (the rotor bodies replace their B_m), its friction is.
+        """
+        return Robot.from_model(rotor_bodies(self._model, self.joint_names, rotor_inertia, gear_ratio, rotor_mass,
+                                             rotor_transverse_inertia, _core.RotorCoordinates.Rigid))
+
+    def set_motors(self, rotor_inertia: Any, gear_ratio: Any = 1.0, joints: Optional[Sequence] = None) -> None:
         """Motors behind reduction gears, one per joint: theta_m = diag(n_r) q, B_m = diag(I_m n_r^2).
 
         rotor_inertia: I_m > 0 of each rotor about its spin axis; gear_ratio: n_r != 0 (negative
         reverses the motor); each a scalar or (N,). mass_matrix, inverse_dynamics,
         forward_dynamics and the kinetic energy include B_m from then on; tau = n_r tau_m.
+        joints: the coordinates that have a motor (names or indices; None: all), for a robot with
+        motors on some joints only (as MJCF's motor actuators): one row of diag(n_r) per motor in
+        theta_m = Gamma q, and rotor_inertia and gear_ratio per motor.
         """
-        n_r = self._per_joint(gear_ratio, "gear_ratio")
-        for i in np.flatnonzero(n_r == 0.0):
-            raise ValueError(f"gear_ratio of joint '{self.joint_names[i]}' must be non-zero, got 0")
-        self._model.set_motors(self._per_joint(rotor_inertia, "rotor_inertia"), np.diag(n_r))
+        rows = list(range(self.dof)) if joints is None else [self._coordinate(j, "joints") for j in joints]
+        n_r = gear_ratios(gear_ratio, [self.joint_names[i] for i in rows])
+        Gamma = np.zeros((len(rows), self.dof))
+        Gamma[np.arange(len(rows)), rows] = n_r
+        self._model.set_motors(per_joint(rotor_inertia, "rotor_inertia", len(rows)), Gamma)
         self._data = None
 
     def set_transmission(self, Gamma: Any, rotor_inertia: Any = None) -> None:
@@ -494,9 +483,20 @@ class Robot:
             raise ValueError(f"Gamma has shape {G.shape}, expected ({self.dof}, {self.dof})")
         if rotor_inertia is None and not self._model.has_motors:
             raise ValueError("set_transmission: give rotor_inertia, or call set_motors first")
-        I_m = self.rotor_inertia if rotor_inertia is None else self._per_joint(rotor_inertia, "rotor_inertia")
+        I_m = self.rotor_inertia if rotor_inertia is None else per_joint(rotor_inertia, "rotor_inertia", self.dof)
         self._model.set_motors(I_m, G)
         self._data = None
+
+    def _coordinate(self, joint: Any, where: str) -> int:
+        """The index of coordinate `joint` (a name or an index)."""
+        names = self.joint_names
+        if isinstance(joint, str):
+            if joint not in names:
+                raise ValueError(f"{where}: {unknown('coordinate', joint, names)}")
+            return names.index(joint)
+        if not (isinstance(joint, (int, np.integer)) and not isinstance(joint, bool) and 0 <= joint < self.dof):
+            raise ValueError(f"{where}: {joint!r} is neither a coordinate name nor an index 0..{self.dof - 1}")
+        return int(joint)
 
     @property
     def transmission(self) -> np.ndarray:
@@ -523,13 +523,13 @@ class Robot:
 
     def motor_torque(self, tau: Any) -> np.ndarray:
         """The motor torques tau_m = Gamma^-T tau that give the joint torques tau: (N,) or (T, N)."""
-        tau = self._torques(tau, "tau")
+        tau = samples(tau, "tau", self.dof)
         return np.linalg.solve(self._square_transmission("motor_torque").T, tau.T).T
 
     def joint_torque(self, tau_m: Any) -> np.ndarray:
         """The joint torques tau = Gamma^T tau_m of the motor torques tau_m: (motors,) or (T, motors)."""
         G = self.transmission
-        return self._torques(tau_m, "tau_m", G.shape[0]) @ G
+        return samples(tau_m, "tau_m", G.shape[0]) @ G
 
     def _motor_side_inertia(self, Q: np.ndarray) -> np.ndarray:
         """diag(Gamma^-T (M(q) + B_m) Gamma^-1) = I_m + diag(Gamma^-T M(q) Gamma^-1) for each row of Q (T, N)."""
@@ -539,8 +539,8 @@ class Robot:
     def _search_box(self, lower: Any, upper: Any) -> tuple:
         """The box of motor_side: lower/upper when given, else the joint limits; a revolute joint
         without limits spans a full turn (from its finite limit, or about 0)."""
-        lo = self.limits.lower if lower is None else self._per_joint(lower, "lower")
-        hi = self.limits.upper if upper is None else self._per_joint(upper, "upper")
+        lo = self.limits.lower if lower is None else per_joint(lower, "lower", self.dof)
+        hi = self.limits.upper if upper is None else per_joint(upper, "upper", self.dof)
         for i, joint in enumerate(self.joint_types):
             if np.isfinite(lo[i]) and np.isfinite(hi[i]):
                 continue
@@ -632,15 +632,15 @@ class Robot:
         and lugre_state_derivative give the dynamic model for simulation.
         """
         kinds = self._friction_models(model)
-        FV = self._per_joint(viscous, "viscous")
-        FC = self._per_joint(coulomb, "coulomb")
-        FC_neg = FC if coulomb_negative is None else self._per_joint(coulomb_negative, "coulomb_negative")
-        FS = self._per_joint(0.0 if breakaway is None else breakaway, "breakaway")
-        vs = self._per_joint(0.0 if stribeck_velocity is None else stribeck_velocity, "stribeck_velocity")
-        delta = self._per_joint(stribeck_exponent, "stribeck_exponent")
-        eps = self._per_joint(smoothing, "smoothing")
-        s0 = self._per_joint(0.0 if sigma0 is None else sigma0, "sigma0")
-        s1 = self._per_joint(0.0 if sigma1 is None else sigma1, "sigma1")
+        FV = per_joint(viscous, "viscous", self.dof)
+        FC = per_joint(coulomb, "coulomb", self.dof)
+        FC_neg = FC if coulomb_negative is None else per_joint(coulomb_negative, "coulomb_negative", self.dof)
+        FS = per_joint(0.0 if breakaway is None else breakaway, "breakaway", self.dof)
+        vs = per_joint(0.0 if stribeck_velocity is None else stribeck_velocity, "stribeck_velocity", self.dof)
+        delta = per_joint(stribeck_exponent, "stribeck_exponent", self.dof)
+        eps = per_joint(smoothing, "smoothing", self.dof)
+        s0 = per_joint(0.0 if sigma0 is None else sigma0, "sigma0", self.dof)
+        s1 = per_joint(0.0 if sigma1 is None else sigma1, "sigma1", self.dof)
         for i, kind in enumerate(kinds):
             if kind != "lugre":
                 continue
@@ -682,31 +682,11 @@ class Robot:
         the static friction elsewhere: (N,) or (T, N)."""
         return self._evaluate(_core.lugre_friction, _core.lugre_friction_batch, qd, z, threads=threads)
 
-    # ---- evaluation ----
-
-    def _evaluate(self, single: Callable, batch: Callable, q: Any, *args: Any, threads: Optional[int] = None) -> Any:
-        """single(model, data, q, ...) for q of shape (N,), batch(model, q, ...) for (T, N) in
-        `threads` threads (None: the default of robodyn.parallel)."""
-        if self._single(q):
-            return single(self._model, self._data, q, *args)
-        return self._batch(batch, threads, q, *args)
+    # ---- evaluation (System._evaluate: one sample or a batch) ----
 
     # inverse_dynamics, mass_matrix and the other most used methods spell _evaluate out with _single
     # and _batch: CPython calls a function taking *args without its fast path, which costs some
     # 100 ns, a tenth of a single inverse_dynamics call.
-
-    def _single(self, q: Any) -> bool:
-        """True for one sample q (N,), False for a batch (T, N); builds the workspace of single calls."""
-        # a NumPy array's ndim is an attribute; np.ndim costs 150 ns
-        if (q.ndim if type(q) is _ndarray else np.ndim(q)) == 2:
-            return False
-        if self._data is None:
-            self._workspace()
-        return True
-
-    def _batch(self, batch: Callable, threads: Optional[int], *inputs: Any) -> Any:
-        """batch(model, *inputs) in `threads` threads (None: the default of robodyn.parallel)."""
-        return _parallel.run_batch(batch, threads, self._model, *inputs)
 
     def _frame_id(self, frame: Optional[str]) -> int:
         return self._model.end_effector if frame is None else self._model.frame_id(frame)

@@ -16,7 +16,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from . import _core, control as _control
-from ._arrays import real_array
+from ._arrays import positive, real_array
 from .closed_chain import ClosedChainRobot
 from .elastic import ElasticJointRobot
 from .robot import Robot
@@ -104,13 +104,6 @@ def _initial_state(system: Any, x0: Any, form: str) -> np.ndarray:
     return x
 
 
-def _positive(name: str, value: Any) -> float:
-    v = float(value)
-    if not (math.isfinite(v) and v > 0.0):
-        raise ValueError(f"{name} must be positive and finite, got {value}")
-    return v
-
-
 def _output_times(t_final: float, dt: Optional[float], t_eval: Any) -> np.ndarray:
     if t_eval is not None:
         t = real_array(t_eval, "t_eval")
@@ -126,10 +119,10 @@ def _controller(system: Any, control: Any, t_final: float) -> Any:
     """A _core.Controller for the built-ins, samples and None; a Python callable as it is."""
     if control is None:
         return _core.OpenLoop([0.0], np.zeros((1, system.dof)))
-    if hasattr(control, "_build"):
-        return control._build(system, t_final)
+    if hasattr(control, "build"):
+        return control.build(system, t_final)
     if isinstance(control, (np.ndarray, list, tuple)):
-        return _control.OpenLoop(control)._build(system, t_final)
+        return _control.OpenLoop(control).build(system, t_final)
     if callable(control):
         return control
     raise ValueError(f"unknown controller {control!r}: use None, an rd.control controller, (T, N) torque samples "
@@ -196,9 +189,9 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
         raise ValueError(f"method {method!r} is not one of {list(_METHODS)}")
     if form not in _FORMS:
         raise ValueError(f"form {form!r} is not one of {list(_FORMS)}")
-    t_final = _positive("t_final", t_final)
+    t_final = positive(t_final, "t_final")
     if dt is not None:
-        dt = _positive("dt", dt)
+        dt = positive(dt, "dt")
     elif method == "rk4":
         raise ValueError("method 'rk4' needs dt")
     max_steps = int(max_steps)
@@ -215,19 +208,19 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
     if saturate:
         robot = system.rigid if isinstance(system, ElasticJointRobot) else system
         effort = robot.limits.effort
-    step_bound = math.inf if max_step is None else _positive("max_step", max_step)
+    step_bound = math.inf if max_step is None else positive(max_step, "max_step")
     settings = (method, dt or 0.0, float(rtol), float(atol), step_bound, max_steps)
     progress = _progress(controller)
     try:
         if isinstance(system, ElasticJointRobot):
-            out = _core.simulate_elastic(system._core_model, system._elastic, x, times, controller, *settings,
+            out = _core.simulate_elastic(system.model.model, system.elastic_joints, x, times, controller, *settings,
                                          effort=effort, progress=progress)
         elif isinstance(system, ClosedChainRobot):
-            out = _core.simulate_closed_chain(system._chain, x, times, controller, *settings, effort=effort,
+            out = _core.simulate_closed_chain(system.chain, x, times, controller, *settings, effort=effort,
                                               progress=progress)
         else:
             run = _core.simulate_momentum if form == "momentum" else _core.simulate_rigid
-            out = run(system._model, x, times, controller, *settings, effort=effort, progress=progress)
+            out = run(system.model, x, times, controller, *settings, effort=effort, progress=progress)
     finally:
         if progress is not None:
             progress.close()

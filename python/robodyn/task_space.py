@@ -18,20 +18,20 @@ M_p = J^-T M J^-1, c_p = J^-T c - M_p Jdot qd, g_p = J^-T g, S_p = J^-T (S - M J
 
 Friction is a joint-space force and is not part of c, mu or c_p: add J^-T tau_f (square) or
 Jbar^T tau_f (task space) when the robot has friction. M includes the motors' B_m.
+
+task_space and coordinate_change take a Robot and use its public evaluations only (jacobian,
+mass_matrix, ...); Robot.task_space and Robot.coordinate_change call them.
 """
 
 from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Callable, Iterator, Optional, Sequence, Union
+from typing import Any, Callable, Iterator, Optional, Sequence, Union
 
 import numpy as np
 
 from ._arrays import real_array
-
-if TYPE_CHECKING:
-    from .robot import Robot
 
 ROW_NAMES = {"x": 0, "y": 1, "z": 2, "wx": 3, "wy": 4, "wz": 5}
 ROW_GROUPS = {"all": (0, 1, 2, 3, 4, 5), "linear": (0, 1, 2), "angular": (3, 4, 5)}
@@ -107,7 +107,7 @@ class TaskSpace:
     nullspace: np.ndarray    # N = I - J^T Jbar^T (N, N): torques N tau_0 leave the task alone
 
 
-def task_space(robot: Robot, q: Any, qd: Any, frame: Optional[str] = None, rows: Rows = None,
+def task_space(robot: Any, q: Any, qd: Any, frame: Optional[str] = None, rows: Rows = None,
                damping: float = 0.0, max_condition: float = MAX_CONDITION) -> TaskSpace:
     """The task-space dynamics of the origin of `frame` (default: the end effector); see the
     module docstring. q, qd: (N,), or (T, N) for a batch (one C++ call per term).
@@ -194,7 +194,7 @@ def _jacobian_rate(f: Callable, q: np.ndarray, qd: np.ndarray, J: np.ndarray) ->
     return Jdot
 
 
-def coordinate_change(robot: Robot, f: Callable, q: Any, qd: Any, jdot: Optional[Callable] = None,
+def coordinate_change(robot: Any, f: Callable, q: Any, qd: Any, jdot: Optional[Callable] = None,
                       max_condition: float = MAX_CONDITION) -> CoordinateChange:
     """The dynamic model in coordinates p = f(q) at one sample (q, qd), (N,) each.
 

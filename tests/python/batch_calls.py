@@ -27,7 +27,7 @@ def batch_inputs(name, parameters, robot, elastic, T, rng):
     if parameters[:2] == ["model", "elastic"]:
         N = elastic.dof
         rows = {"x": 4 * N, "tau": N}
-        return [elastic._core_model, elastic._elastic] + [rng.uniform(-1.0, 1.0, (T, rows[p])) for p in parameters[2:]]
+        return [elastic.model.model, elastic.elastic_joints] + [rng.uniform(-1.0, 1.0, (T, rows[p])) for p in parameters[2:]]
     args = [robot._model]
     for p in parameters[1:]:
         if p in ("q", "qd", "qdd", "tau", "qd_r", "z"):

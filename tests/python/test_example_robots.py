@@ -79,7 +79,7 @@ def test_the_tree_is_pinocchios(path):
 
 def _mapped(model, robot):
     """Pinocchio's tree model seen through robodyn's coordinate map q_tree = T q + q0."""
-    tree = rd.Robot._from_model(rd._core.tree_model(robot._model))
+    tree = rd.Robot.from_model(rd._core.tree_model(robot._model))
     oracle = PinocchioOracle(model, tree.joint_names, robot.gravity)
     T, q0 = robot._model.coordinate_map, robot._model.coordinate_offset
     return oracle, T, q0

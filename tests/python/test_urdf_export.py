@@ -437,7 +437,7 @@ def test_free_rotor_coordinates_are_listed():
     n = rigid.dof
     model = rd._core.with_rotor_bodies(rigid._model, np.full(n, 2e-4), np.full(n, 50.0), np.zeros(n),
                                        np.full(n, 1e-4), rd._core.RotorCoordinates.Free)
-    robot = rd.Robot._from_model(model)
+    robot = rd.Robot.from_model(model)
     text = exported(robot, "coordinate map q_tree = T q + q0: no joint equals coordinate 'joint1_motor'",
                     "written as 12 independent joints")
     assert "<mimic" not in text and reloaded(robot, text).dof == 12
