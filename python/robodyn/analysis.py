@@ -3,6 +3,7 @@ couplings, gravity structure, static balancing, the parallelogram arm's decoupli
 robodyn.bounds (the bounds k0..k7 on the dynamic terms, estimated and certified).
 """
 
+# every public name the module had: those of __all__ and the helpers (generic_configurations, ...)
 from .bounds import Bound, DynamicBounds, carried_distances, certified_bounds, coriolis_gain, dynamic_bounds
 from .structure import (RELATIVE_TOLERANCE, CouplingStructure, Counterweight, GravityStructure, ParallelogramDecoupling,
                         carried_moment, counterweight, coupling_structure, generic_configurations, gravity_partials,

@@ -1,4 +1,4 @@
-"""Bounds on the dynamic terms (docs/math.md §1.4): the lecture's constants k0..k7 of
+"""Bounds on the dynamic terms (docs/math.md §1.4): the constants k0..k7 of De Luca's lecture,
 k0 <= ||M(q)|| <= k1 + k2 ||q|| + k3 ||q||^2, ||S(q, qd)|| <= (k4 + k5 ||q||) ||qd|| and
 ||g(q)|| <= k6 + k7 ||q||, each estimated by a global search and certified from per-body terms.
 """

@@ -203,6 +203,29 @@ def test_counterweights_balance_the_2r_from_the_tip():
     assert analysis.gravity_structure(with_counterweight(robot, cw1)).balanced
 
 
+class FixedGravity(rd.Robot):
+    """A Robot whose gravity cannot be set: an analysis that changes it, even for a moment, fails
+    (other threads may evaluate the robot meanwhile)."""
+
+    @property
+    def gravity(self):
+        return self.model.gravity
+
+    @gravity.setter
+    def gravity(self, g):
+        raise AssertionError("the analysis set robot.gravity")
+
+
+def test_carried_moment_is_the_first_mass_moment_and_leaves_the_robot_alone():
+    robot = FixedGravity.from_model(rd.models.planar_2r().model)
+    for q in np.random.default_rng(1).uniform(-3, 3, (5, 2)):
+        # about joint 1 in the frame of link 1: (m1 d1 + m2 l1) along the link, m2 d2 along link 2
+        w1 = np.array([2.0 * 0.25 + 1.0 * 0.5, 0.0, 0.0]) + 1.0 * 0.25 * np.array([np.cos(q[1]), np.sin(q[1]), 0.0])
+        np.testing.assert_allclose(analysis.carried_moment(robot, "link1", q), w1, atol=1e-14)
+        np.testing.assert_allclose(analysis.carried_moment(robot, "link2", q), [0.25, 0.0, 0.0], atol=1e-14)
+    assert analysis.counterweight(robot, "link2", mass=1.0).link == "link2"
+
+
 def test_counterweight_refuses_what_it_cannot_balance():
     robot = rd.models.planar_2r()
     with pytest.raises(ValueError, match="balance the links it carries first"):
