@@ -4,16 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "robodyn/checks.hpp"
 #include "robodyn/rnea.hpp"
 
 namespace robodyn {
 namespace {
 
-void check_size(const char* what, Eigen::Index size, Eigen::Index expected) {
-  if (size != expected)
-    throw std::invalid_argument(std::string(what) + " has size " + std::to_string(size) + ", expected " +
-                                std::to_string(expected));
-}
+using detail::check_size;
 
 void check_gain(const char* name, const MatrixXd& K, Eigen::Index N) {
   if (K.rows() != N || K.cols() != N)

@@ -1,6 +1,7 @@
 #include "robodyn/kinematics.hpp"
 
 #include "joint.hpp"
+#include "robodyn/checks.hpp"
 
 namespace robodyn {
 
@@ -10,17 +11,8 @@ void forward_kinematics(const Model& model, Data& data, const ConstVectorRef& q)
   for (int i = 0; i < model.nbodies(); ++i) detail::place_body(model, data, i, q_tree[i]);
 }
 
-namespace {
-
-void check_frame(const Model& model, int frame) {
-  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
-    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range");
-}
-
-}  // namespace
-
 Placement frame_placement(const Model& model, const Data& data, int frame) {
-  check_frame(model, frame);
+  detail::check_frame(model, frame);
   const Frame& f = model.frames[frame];
   if (f.body < 0) return f.placement;
   const Placement& U = model.user_frame[f.body];
@@ -29,7 +21,7 @@ Placement frame_placement(const Model& model, const Data& data, int frame) {
 }
 
 const Matrix6Xd& jacobian(const Model& model, Data& data, const ConstVectorRef& q, int frame) {
-  check_frame(model, frame);
+  detail::check_frame(model, frame);
   forward_kinematics(model, data, q);
   const Vector3d p = frame_placement(model, data, frame).p;
   Matrix6Xd& J = model.has_coordinate_map() ? data.J_tree : data.J;

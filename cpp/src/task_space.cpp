@@ -1,22 +1,17 @@
 #include "robodyn/task_space.hpp"
 
 #include "base_frame.hpp"
+#include "robodyn/checks.hpp"
 
 namespace robodyn {
 namespace {
-
-// Throws std::invalid_argument unless `frame` indexes a frame of `model`.
-void check_frame(const Model& model, int frame) {
-  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
-    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range");
-}
 
 // The tree state of (q, qd), checked.
 detail::TreeState tree_state(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                              int frame) {
   detail::check_size(model, q, "q");
   detail::check_size(model, qd, "qd");
-  check_frame(model, frame);
+  detail::check_frame(model, frame);
   return detail::to_tree(model, data, q, qd.data(), nullptr);
 }
 

@@ -11,6 +11,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include <robodyn/checks.hpp>
+
 #include "arrays.hpp"
 
 namespace robodyn::python {
@@ -41,13 +43,8 @@ inline void check_workspace(const Model& model, const Data& data) {
                                 " dof, the model has " + std::to_string(model.dof()) + "): build Data(model) again");
 }
 
-/// Throws ValueError unless `frame` indexes a frame of `model` (checked before a batch starts).
-inline void check_frame(const Model& model, int frame) {
-  const int count = static_cast<int>(model.frames.size());
-  if (frame < 0 || frame >= count)
-    throw std::invalid_argument("frame index " + std::to_string(frame) + " out of range [0, " +
-                                std::to_string(count) + ")");
-}
+/// Frames are checked before a batch starts (ValueError), by the core's own check.
+using detail::check_frame;
 
 /// The docstring of name_batch from that of name.
 inline std::string batch_doc(const std::string& doc) {

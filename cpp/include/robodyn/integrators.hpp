@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "robodyn/checks.hpp"
 #include "robodyn/controllers.hpp"
 #include "robodyn/elastic.hpp"
 
@@ -78,14 +79,6 @@ class MomentumSystem {
   const Model* model_;
   VectorXd zero_;
 };
-
-namespace detail {
-inline void check_size(const char* what, Eigen::Index size, Eigen::Index expected) {
-  if (size != expected)
-    throw std::invalid_argument(std::string(what) + " has size " + std::to_string(size) + ", expected " +
-                                std::to_string(expected));
-}
-}  // namespace detail
 
 /// The classical 4th-order Runge-Kutta method, local error O(dt^5), global O(dt^4).
 template <typename System>
