@@ -30,7 +30,7 @@ void check_input(const System& system, const ConstVectorRef& x0, const ConstVect
   detail::check_size("x0", x0.size(), system.state_size());
   check_times(times);
   if (options.method == Method::RK4 && !(options.dt > 0.0))
-    throw std::invalid_argument("rk4 needs dt > 0, got " + std::to_string(options.dt));
+    throw std::invalid_argument("rk4 needs dt > 0, got " + detail::fmt(options.dt));
   if (options.effort.size() == 0) return;
   detail::check_size("effort", options.effort.size(), system.input_size());
   for (Index i = 0; i < options.effort.size(); ++i)
@@ -131,7 +131,7 @@ SimulationResult integrate(const ClosedLoop<System>& integrated, const ClosedLoo
     }
   } catch (const std::domain_error& error) {
     // a diverging state, or a singular mass matrix on the way
-    throw std::domain_error("the simulation stopped after t = " + std::to_string(t) + ": " + error.what() +
+    throw std::domain_error("the simulation stopped after t = " + detail::fmt(t) + ": " + error.what() +
                             "; if the state diverged, a smaller dt or method 'rk45' helps");
   }
   result.stats = stepper.stats();

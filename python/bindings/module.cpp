@@ -1,6 +1,22 @@
 // robodyn._core: the C++ core seen from Python. Thin: arrays in, arrays out.
 #include "bindings.hpp"
 
+#include <cstring>
+#include <exception>
+#include <stdexcept>
+
+namespace {
+
+// ValueError(message), bytes of the message that are not UTF-8 (a name read from a corrupt model
+// file) written as \xNN escapes, where pybind11's own translation would raise UnicodeDecodeError
+void set_value_error(const char* message) {
+  PyObject* text = PyUnicode_DecodeUTF8(message, static_cast<Py_ssize_t>(std::strlen(message)), "backslashreplace");
+  PyErr_SetObject(PyExc_ValueError, text);
+  Py_XDECREF(text);
+}
+
+}  // namespace
+
 #define ROBODYN_STRINGIFY(x) #x
 #define ROBODYN_TO_STRING(x) ROBODYN_STRINGIFY(x)
 
@@ -10,6 +26,16 @@ PYBIND11_MODULE(_core, m) {
       "Functions taking a Data evaluate one sample in that workspace; the *_batch functions\n"
       "evaluate a (T, N) batch row by row in one C++ loop with the GIL released.";
   m.attr("__version__") = ROBODYN_TO_STRING(ROBODYN_VERSION);
+  // the core's checked exceptions (ModelError is an invalid_argument) are ValueErrors, as by default
+  pybind11::register_exception_translator([](std::exception_ptr error) {
+    try {
+      if (error) std::rethrow_exception(error);
+    } catch (const std::invalid_argument& e) {
+      set_value_error(e.what());
+    } catch (const std::domain_error& e) {
+      set_value_error(e.what());
+    }
+  });
   robodyn::python::bind_model(m);
   robodyn::python::bind_builders(m);
   robodyn::python::bind_export(m);

@@ -10,7 +10,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BodyInertia', 'ClosedChain', 'ClosedChainData', 'ClosedChainOptions', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'LoopConstraint', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'assemble', 'assemble_batch', 'base_coordinates', 'closed_chain_dynamics', 'closed_chain_dynamics_batch', 'closed_chain_forward_dynamics', 'closed_chain_forward_dynamics_batch', 'closed_chain_inverse_dynamics', 'closed_chain_inverse_dynamics_batch', 'closed_chain_mass_matrix', 'closed_chain_mass_matrix_batch', 'coriolis', 'coriolis_batch', 'coriolis_derivatives', 'coriolis_derivatives_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_derivatives', 'forward_dynamics_derivatives_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_jacobian', 'gravity_jacobian_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'linearize', 'linearize_batch', 'loop_acceleration_bias', 'loop_acceleration_bias_batch', 'loop_jacobian', 'loop_jacobian_batch', 'loop_residual', 'loop_residual_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'rnea_derivatives', 'rnea_derivatives_batch', 'set_batch_threads', 'set_num_threads', 'simulate_closed_chain', 'simulate_elastic', 'simulate_momentum', 'simulate_rigid', 'solve_positions', 'solve_positions_batch', 'tree_model', 'urdf_load', 'urdf_load_string', 'urdf_to_string', 'velocity_map', 'velocity_map_batch', 'with_rotor_bodies']
+__all__: list[str] = ['BodyInertia', 'ClosedChain', 'ClosedChainData', 'ClosedChainOptions', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'LoopConstraint', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'RotorCoordinates', 'aba', 'aba_batch', 'assemble', 'assemble_batch', 'base_coordinates', 'closed_chain_dynamics', 'closed_chain_dynamics_batch', 'closed_chain_forward_dynamics', 'closed_chain_forward_dynamics_batch', 'closed_chain_inverse_dynamics', 'closed_chain_inverse_dynamics_batch', 'closed_chain_mass_matrix', 'closed_chain_mass_matrix_batch', 'coriolis', 'coriolis_batch', 'coriolis_derivatives', 'coriolis_derivatives_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'deserialize_model', 'dh_build', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_derivatives', 'forward_dynamics_derivatives_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_jacobian', 'gravity_jacobian_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'linearize', 'linearize_batch', 'load_model', 'loop_acceleration_bias', 'loop_acceleration_bias_batch', 'loop_jacobian', 'loop_jacobian_batch', 'loop_residual', 'loop_residual_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'nonlinear_effects', 'nonlinear_effects_batch', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'rnea', 'rnea_batch', 'rnea_derivatives', 'rnea_derivatives_batch', 'save_model', 'serialize_model', 'set_batch_threads', 'set_num_threads', 'simulate_closed_chain', 'simulate_elastic', 'simulate_momentum', 'simulate_rigid', 'solve_positions', 'solve_positions_batch', 'tree_model', 'urdf_load', 'urdf_load_string', 'urdf_to_string', 'velocity_map', 'velocity_map_batch', 'with_rotor_bodies']
 class JointType(enum.Enum):
     """
     Joint type: Revolute or Prismatic.
@@ -107,13 +107,13 @@ class Model:
     Kinematic tree of bodies, each moved by one revolute or prismatic joint.
     Placements are 4x4 homogeneous transforms; frames are named; the N coordinates q map to the tree joints (coordinate map), motors and friction act on q.
     """
-    def __getstate__(self) -> dict:
+    def __getstate__(self) -> bytes:
         ...
     def __init__(self, base: str = 'base') -> None:
         """
         An empty tree whose fixed base frame is `base`.
         """
-    def __setstate__(self, arg0: dict) -> None:
+    def __setstate__(self, arg0: typing.Any) -> None:
         ...
     def add_body(self, name: str, parent: str, joint_name: str, type: JointType, axis: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], origin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], inertia: BodyInertia, limits: JointLimits, body_origin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> int:
         """
@@ -192,6 +192,11 @@ class Model:
     def end_effector(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def frame_bodies(self) -> list[int]:
+        """
+        The body each frame is welded to, in frame order (-1: the base).
+        """
+    @property
     def frame_names(self) -> list[str]:
         """
         Every frame: the base, then bodies, fixed links and added frames, in order of creation.
@@ -245,6 +250,11 @@ class Model:
     @name.setter
     def name(self, arg0: str) -> None:
         ...
+    @property
+    def parents(self) -> list[int]:
+        """
+        The parent body of each body (-1: the base); parents[i] < i.
+        """
     @property
     def rotor_inertia(self) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -529,6 +539,10 @@ def crba_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.f
     """
     The joint-space inertia matrix M(q) + B_m, (N, N), symmetric. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def deserialize_model(data: str) -> Model:
+    """
+    The model of serialize_model's bytes, the same bit for bit. ValueError for any other bytes: another magic number, an unknown version, truncated or trailing data, or a model the builders would refuse.
+    """
 def dh_build(rows: collections.abc.Sequence[DHRow], convention: DHConvention, gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Model:
     """
     A serial chain from DH rows: bodies link1..linkN, joints joint1..jointN.
@@ -653,6 +667,10 @@ def linearize_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, nu
     """
     (A, B), (2N, 2N) and (2N, N): the state equation of x = [q, qd] linearized along (q, qd, qdd), A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]] with D = dtau/dq, C2 = dtau/dqd (docs/math.md §4.3). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
     """
+def load_model(path: str) -> Model:
+    """
+    The model saved by save_model in the file `path` (ValueError when it cannot be read or is not one).
+    """
 def loop_acceleration_bias(chain: ClosedChain, data: ClosedChainData, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Kdot qd (m,): phi'' = K qdd + Kdot qd.
@@ -744,6 +762,14 @@ def rnea_derivatives(model: Model, data: Data, q: typing.Annotated[numpy.typing.
 def rnea_derivatives_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     (dtau_dq, dtau_dqd), (N, N) each, of the inverse dynamics tau = rnea(q, qd, qdd): the whole model (coordinate map, motors, friction slopes), analytic (Carpentier & Mansard recursion), O(N^2). Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def save_model(model: Model, path: str) -> None:
+    """
+    Writes serialize_model(model) to the file `path` (replaced if it exists).
+    """
+def serialize_model(model: Model) -> bytes:
+    """
+    The model as bytes of robodyn's binary model format (robodyn::serialize): a magic number, the format version, then every field, little-endian.
     """
 def set_batch_threads(n: typing.SupportsInt | typing.SupportsIndex | None) -> int | None:
     """
