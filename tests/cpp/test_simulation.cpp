@@ -2,6 +2,11 @@
 // under every built-in controller, one Dormand-Prince advance, the elastic, LuGre and momentum
 // systems), RK4's 4th order, Dormand-Prince against a fine RK4 solution, the momentum form
 // against the velocity form, and LuGre stick-slip of a mass pulled through a spring.
+// robodyn::simulate: the output times reached exactly (its outputs are those of the integrators
+// stepped by hand, bit for bit), RK4 against RK45, the PD + gravity shortcut against the explicit
+// law, the momentum form against [q, qd], energy conservation without friction, elastic joints and
+// a closed four-bar, the refusals of bad input, and allocations that do not grow with the steps
+// or outputs.
 #undef NDEBUG  // Eigen's malloc check is an eigen_assert
 #define EIGEN_RUNTIME_NO_MALLOC
 
@@ -209,6 +214,482 @@ void check_lugre_stick_slip() {
   CHECK(max_stuck_force > 1.0 && max_stuck_force < 1.5 * 1.01);
 }
 
+
+// ---- robodyn::simulate ----
+
+// Diagonal PD gains and a reference of N coordinates
+struct Gains {
+  MatrixXd Kp, Kd;
+  VectorXd q_ref;
+};
+
+Gains gains(int N, Rng& rng, double kp = 40.0, double kd = 8.0) {
+  return {kp * MatrixXd::Identity(N, N), kd * MatrixXd::Identity(N, N), random_vector(rng, N, 0.5)};
+}
+
+bool same_bits(const Eigen::Ref<const MatrixXd>& a, const Eigen::Ref<const MatrixXd>& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
+
+// A tree with motors (B_m) and static friction: every term of the rigid model
+Model geared_tree(int N, unsigned seed, bool friction) {
+  Model model = random_tree(N, true, seed);
+  model.set_motors(VectorXd::LinSpaced(N, 1e-4, 3e-4), MatrixXd(VectorXd::LinSpaced(N, 40.0, 90.0).asDiagonal()));
+  JointFriction f;
+  f.viscous = 0.2;
+  f.coulomb_pos = f.coulomb_neg = 0.3;
+  f.smoothing = 0.05;
+  if (friction)
+    for (int i = 0; i < N; ++i) model.set_friction(i, f);
+  return model;
+}
+
+// The fewest equal steps of at most dt from each output time to the next, by hand
+SimulationResult rk4_by_hand(const Model& model, const VectorXd& x0, const VectorXd& times, Controller& law,
+                             double dt) {
+  Rk4 rk4(model);
+  Data data(model);
+  SimulationResult out;
+  out.x.resize(times.size(), x0.size());
+  VectorXd x = x0;
+  double t = 0.0;
+  for (Eigen::Index k = 0; k < times.size(); ++k) {
+    const double span = times[k] - t;
+    const long n = static_cast<long>(std::ceil(span / dt));
+    for (long s = 0; s < n; ++s) rk4.step(data, t + s * (span / n), x, law, span / n);
+    out.stats.steps += n;
+    t = times[k];
+    out.x.row(k) = x.transpose();
+  }
+  return out;
+}
+
+void output_times_are_reached_exactly() {
+  const VectorXd times = output_times(0.5, 0.03);  // 17 intervals of 0.0294...
+  CHECK(times.size() == 18 && times[0] == 0.0 && times[17] == 0.5);
+  CHECK((times.tail(17) - times.head(17)).maxCoeff() <= 0.03);
+  CHECK(output_times(1.0, 0.25).size() == 5 && output_times(1.0, 2.0).size() == 2);
+
+  const Model model = geared_tree(4, 21, true);
+  const int N = model.dof();
+  Rng rng(5);
+  const Gains g = gains(N, rng);
+  PD law(g.Kp, g.Kd, g.q_ref);
+  const VectorXd x0 = random_vector(rng, 2 * N, 0.5);
+  SimulationOptions options;
+  options.dt = 4e-3;  // 8 steps of 0.0294 / 8 per interval
+  const SimulationResult run = simulate(model, x0, times, law, options);
+  CHECK(run.stats.success && run.stats.message.empty());
+  CHECK(same_bits(run.t, times) && run.x.rows() == 18 && run.u.rows() == 18 && run.energy.size() == 18);
+  CHECK(same_bits(run.x.row(0), x0.transpose()));  // t_0 = 0: the initial state
+  const SimulationResult by_hand = rk4_by_hand(model, x0, times, law, options.dt);
+  CHECK(same_bits(run.x, by_hand.x));
+  CHECK(run.stats.steps == 17 * 8 && run.stats.steps == by_hand.stats.steps);
+  CHECK(run.stats.evaluations == 4 * run.stats.steps && run.stats.rejected == 0);
+  // u and the energy are those of the recorded states
+  Data data(model);
+  for (Eigen::Index k = 0; k < times.size(); ++k) {
+    const VectorXd x = run.x.row(k).transpose();
+    CHECK(same_bits(run.u.row(k), law.torque(times[k], x).transpose()));
+    CHECK(run.energy[k] == kinetic_energy(model, data, x.head(N), x.tail(N)) + potential_energy(model, data, x.head(N)));
+  }
+
+  // RK45: Dormand-Prince advanced to each output time in turn, which it reaches exactly
+  options.method = Method::RK45;
+  options.adaptive.rtol = 1e-8;
+  const VectorXd later = times.tail(17);  // from t_0 = 0.0294...: the first output is integrated to
+  const SimulationResult adaptive = simulate(model, x0, later, law, options);
+  Dopri5 dopri(model, options.adaptive);
+  Data dopri_data(model);
+  VectorXd x = x0;
+  double t = 0.0;
+  for (Eigen::Index k = 0; k < later.size(); ++k) {
+    CHECK(dopri.advance(dopri_data, t, x, later[k], law) && t == later[k]);
+    CHECK(same_bits(adaptive.x.row(k), x.transpose()));
+  }
+  CHECK(adaptive.stats.success && adaptive.stats.steps == dopri.steps() && adaptive.stats.rejected == dopri.rejected());
+  // one evaluation at the start of each advance, six per step tried
+  CHECK(adaptive.stats.evaluations == later.size() + 6 * (dopri.steps() + dopri.rejected()));
+  CHECK(!same_bits(adaptive.x.row(0), x0.transpose()));
+}
+
+void rk4_agrees_with_rk45() {
+  const Model model = geared_tree(5, 22, true);
+  const int N = model.dof();
+  Rng rng(6);
+  const Gains g = gains(N, rng);
+  PD law(g.Kp, g.Kd, g.q_ref);
+  const VectorXd x0 = random_vector(rng, 2 * N, 0.5);
+  const VectorXd times = output_times(1.0, 0.05);
+  SimulationOptions fixed;
+  fixed.dt = 1e-3;
+  SimulationOptions adaptive;
+  adaptive.method = Method::RK45;
+  adaptive.adaptive.rtol = 1e-11;
+  adaptive.adaptive.atol = 1e-13;
+  const SimulationResult a = simulate(model, x0, times, law, fixed), b = simulate(model, x0, times, law, adaptive);
+  CHECK(a.stats.steps == 1000 && b.stats.success && b.stats.steps > 20);
+  CHECK_NEAR(MatrixXd(a.x), MatrixXd(b.x), 1e-8);
+  CHECK_NEAR(MatrixXd(a.u), MatrixXd(b.u), 1e-7);
+  CHECK_NEAR(a.energy, b.energy, 1e-8);
+  CHECK((b.x.row(20) - b.x.row(0)).norm() > 0.1);  // it moved
+}
+
+// PD + gravity of the simulated model is integrated as the weightless model under the PD part:
+// the same run as the explicit law tau = Kp (q_ref - q) - Kd qd + g(q), up to rounding
+void pd_gravity_shortcut_equals_the_explicit_law() {
+  for (const bool lugre : {false, true}) {
+    Model model = geared_tree(4, 23, true);
+    if (lugre) model.set_friction(1, [] {
+      JointFriction f;
+      f.kind = JointFriction::Kind::LuGre;
+      f.coulomb_pos = f.coulomb_neg = 0.3;
+      f.sigma0 = 1e3;
+      f.sigma1 = 10.0;
+      return f;
+    }());
+    const int N = model.dof(), nx = lugre ? 3 * N : 2 * N;
+    Rng rng(7);
+    const Gains g = gains(N, rng);
+    Data data(model);
+    PDGravity shortcut(model, g.Kp, g.Kd, g.q_ref);
+    FunctionController explicit_law(N, [&](double, const ConstVectorRef& x, VectorRef tau) {
+      tau = g.Kp * (g.q_ref - x.head(N)) - g.Kd * x.segment(N, N) + gravity_torque(model, data, x.head(N));
+    });
+    const Model copy = model;  // another model: PDGravity of it takes the general path
+    PDGravity general(copy, g.Kp, g.Kd, g.q_ref);
+    VectorXd x0 = VectorXd::Zero(nx);
+    x0.head(2 * N) = random_vector(rng, 2 * N, 0.5);
+    const VectorXd times = output_times(1.0, 0.1);
+    for (const Method method : {Method::RK4, Method::RK45}) {
+      SimulationOptions options;
+      options.method = method;
+      options.dt = 1e-3;
+      options.adaptive.rtol = 1e-10;
+      options.adaptive.atol = 1e-12;
+      const SimulationResult fast = simulate(model, x0, times, shortcut, options);
+      const SimulationResult slow = simulate(model, x0, times, explicit_law, options);
+      const SimulationResult other = simulate(model, x0, times, general, options);
+      const double tol = method == Method::RK4 ? 1e-11 : 1e-8;
+      CHECK_NEAR(MatrixXd(fast.x), MatrixXd(slow.x), tol);
+      CHECK_NEAR(MatrixXd(fast.u), MatrixXd(slow.u), tol);
+      CHECK_NEAR(fast.energy, slow.energy, tol);
+      CHECK_NEAR(MatrixXd(other.x), MatrixXd(slow.x), tol);
+      CHECK((fast.x.row(10) - fast.x.row(0)).norm() > 0.1);
+    }
+  }
+}
+
+// Effort limits: the torque is clipped, the shortcut not taken (it would not clip)
+void effort_limits_clip_the_torque() {
+  const Model model = geared_tree(3, 24, false);
+  const int N = model.dof();
+  Rng rng(8);
+  const Gains g = gains(N, rng, 400.0, 40.0);
+  PDGravity law(model, g.Kp, g.Kd, g.q_ref);
+  SimulationOptions options;
+  options.dt = 1e-3;
+  options.effort = VectorXd::Constant(N, 2.0);
+  options.effort[1] = std::numeric_limits<double>::infinity();
+  const VectorXd x0 = random_vector(rng, 2 * N, 0.5), times = output_times(0.5, 0.05);
+  const SimulationResult clipped = simulate(model, x0, times, law, options);
+  CHECK(clipped.u.col(0).cwiseAbs().maxCoeff() == 2.0 && clipped.u.col(2).cwiseAbs().maxCoeff() <= 2.0);
+  CHECK(clipped.u.col(1).cwiseAbs().maxCoeff() > 2.0);  // an infinite limit does not clip
+  Saturation saturated(law, options.effort);
+  options.effort.resize(0);
+  CHECK(same_bits(simulate(model, x0, times, saturated, options).x, clipped.x));
+}
+
+// x = [q, p], p = (M + B_m) qd: the run of x = [q, qd], the controller seeing [q, qd] in both
+void momentum_form_equals_the_velocity_form() {
+  const Model model = geared_tree(4, 25, true);
+  const int N = model.dof();
+  Rng rng(9);
+  const Gains g = gains(N, rng);
+  PD law(g.Kp, g.Kd, g.q_ref);
+  const VectorXd x0 = random_vector(rng, 2 * N, 0.5), times = output_times(1.0, 0.1);
+  Data data(model);
+  VectorXd p0(2 * N);
+  p0 << x0.head(N), crba(model, data, x0.head(N)) * x0.tail(N);
+  SimulationOptions options;
+  options.method = Method::RK45;
+  options.adaptive.rtol = 1e-11;
+  options.adaptive.atol = 1e-13;
+  const SimulationResult velocity = simulate(model, x0, times, law, options);
+  const SimulationResult momentum = simulate(MomentumSystem(model), p0, times, law, options);
+  CHECK(momentum.x.cols() == 2 * N && momentum.stats.success);
+  for (Eigen::Index k = 0; k < times.size(); ++k) {
+    const VectorXd q = velocity.x.row(k).head(N).transpose(), qd = velocity.x.row(k).tail(N).transpose();
+    CHECK_NEAR(VectorXd(momentum.x.row(k).head(N).transpose()), q, 1e-9);
+    CHECK_NEAR(VectorXd(momentum.x.row(k).tail(N).transpose()), VectorXd(crba(model, data, q) * qd), 1e-8);
+  }
+  CHECK_NEAR(MatrixXd(momentum.u), MatrixXd(velocity.u), 1e-8);
+  CHECK_NEAR(momentum.energy, velocity.energy, 1e-9);
+}
+
+// Free motion without friction: the energy is constant up to the integration error
+void energy_is_conserved_without_friction() {
+  const Model model = geared_tree(6, 26, false);
+  const int N = model.dof();
+  Rng rng(10);
+  FunctionController free_motion(N, [](double, const ConstVectorRef&, VectorRef tau) { tau.setZero(); });
+  const VectorXd x0 = random_vector(rng, 2 * N, 1.0), times = output_times(2.0, 0.02);
+  SimulationOptions options;
+  options.dt = 1e-3;
+  const SimulationResult rk4 = simulate(model, x0, times, free_motion, options);
+  options.method = Method::RK45;
+  options.adaptive.rtol = 1e-11;
+  options.adaptive.atol = 1e-13;
+  const SimulationResult rk45 = simulate(model, x0, times, free_motion, options);
+  MomentumSystem momentum_system(model);
+  Data data(model);
+  VectorXd p0(2 * N);
+  p0 << x0.head(N), crba(model, data, x0.head(N)) * x0.tail(N);
+  const SimulationResult momentum = simulate(momentum_system, p0, times, free_motion, options);
+  const double E0 = rk4.energy[0], scale = std::max(1.0, std::abs(E0));
+  const auto drift = [&](const VectorXd& E) { return (E.array() - E0).abs().maxCoeff() / scale; };
+  std::cout << "energy drift: rk4 " << drift(rk4.energy) << ", rk45 " << drift(rk45.energy) << ", momentum "
+            << drift(momentum.energy) << "\n";
+  CHECK(drift(rk4.energy) < 1e-6 && drift(rk45.energy) < 1e-8 && drift(momentum.energy) < 1e-8);
+  CHECK(rk45.energy[0] == E0 && std::abs(momentum.energy[0] - E0) < 1e-14 * scale);
+  CHECK((rk45.x.row(100) - rk45.x.row(0)).norm() > 0.5);  // it moved
+}
+
+// Elastic joints: free and undamped, the energy with the springs' is constant; under ElasticPD
+// with damping, the run settles at (q_ref, theta_ref)
+void elastic_joints_simulate() {
+  const Model rigid = random_tree(3, false, 27);
+  const int N = rigid.dof();
+  const Model model = reduced_elastic_model(rigid, VectorXd::Constant(N, 0.5));
+  Rng rng(11);
+  const VectorXd times = output_times(1.0, 0.05);
+  SimulationOptions options;
+  options.method = Method::RK45;
+  options.adaptive.rtol = 1e-11;
+  options.adaptive.atol = 1e-13;
+  const ElasticJoints springs(VectorXd::Constant(N, 300.0));
+  FunctionController free_motion(N, [](double, const ConstVectorRef&, VectorRef tau) { tau.setZero(); });
+  const VectorXd x0 = random_vector(rng, 4 * N, 0.3);
+  const SimulationResult free = simulate(ElasticSystem(model, springs), x0, times, free_motion, options);
+  CHECK(free.x.cols() == 4 * N && free.u.cols() == N && free.stats.success);
+  ElasticData data(model);
+  CHECK(free.energy[0] == elastic_energy(model, data, springs, x0));
+  CHECK((free.energy.array() - free.energy[0]).abs().maxCoeff() < 1e-8 * std::max(1.0, std::abs(free.energy[0])));
+
+  const ElasticJoints damped(VectorXd::Constant(N, 300.0), VectorXd::Constant(N, 2.0));
+  const VectorXd q_ref = random_vector(rng, N, 0.5);
+  ElasticPD law(model, damped, 200.0 * MatrixXd::Identity(N, N), 40.0 * MatrixXd::Identity(N, N), q_ref);
+  const SimulationResult settled =
+      simulate(ElasticSystem(model, damped), VectorXd::Zero(4 * N), output_times(20.0, 1.0), law, options);
+  const VectorXd x = settled.x.bottomRows(1).transpose();
+  CHECK_NEAR(VectorXd(x.head(N)), q_ref, 1e-6);
+  CHECK_NEAR(VectorXd(x.segment(N, N)), law.theta_ref(), 1e-6);
+  CHECK(x.tail(2 * N).norm() < 1e-6);
+}
+
+// A planar crank-rocker four-bar (Grashof: the crank turns fully): bodies crank (base joint at
+// the origin), rocker (base joint at l0 along x) and coupler (on the crank's tip), the coupler's
+// tip pinned to the rocker's tip. One actuated coordinate, the crank.
+ClosedChain four_bar() {
+  Model model("base");
+  model.set_gravity(Vector3d(0.0, -9.81, 0.0));
+  const Vector3d z = Vector3d::UnitZ();
+  const double l0 = 0.4, l1 = 0.2, l2 = 0.45, l3 = 0.35;
+  auto at = [](double x) { return Placement{Matrix3d::Identity(), Vector3d(x, 0.0, 0.0)}; };
+  model.add_body("crank", "base", "crank_joint", JointType::Revolute, z, at(0.0), planar_link(0.5, 0.1, 0.002));
+  model.add_body("rocker", "base", "rocker_joint", JointType::Revolute, z, at(l0), planar_link(0.8, 0.17, 0.008));
+  model.add_body("coupler", "crank", "coupler_joint", JointType::Revolute, z, at(l1), planar_link(0.9, 0.22, 0.015));
+  model.add_frame("coupler_tip", "coupler", at(l2));
+  model.add_frame("rocker_tip", "rocker", at(l3));
+  return ClosedChain(model, {LoopConstraint{model.frame_id("coupler_tip"), model.frame_id("rocker_tip"), {}}}, {0});
+}
+
+// The free four-bar keeps its loop closed and its energy; under PD on the crank it settles
+void closed_chain_simulates() {
+  const ClosedChain chain = four_bar();
+  CHECK(chain.tree_dof() == 3 && chain.dof() == 1 && chain.constraints() == 2);
+  ClosedChainData data(chain);
+  const VectorXd x0 = assemble(chain, data, VectorXd::Constant(1, 1.0), VectorXd::Constant(1, 3.0),
+                               Eigen::Vector3d(1.0, 1.2, -0.65));
+  CHECK(loop_residual(chain, data, x0.head(3)).norm() < 1e-12);
+  FunctionController free_motion(1, [](double, const ConstVectorRef&, VectorRef tau) { tau.setZero(); });
+  SimulationOptions options;
+  options.method = Method::RK45;
+  options.adaptive.rtol = 1e-11;
+  options.adaptive.atol = 1e-13;
+  const SimulationResult free = simulate(chain, x0, output_times(2.0, 0.02), free_motion, options);
+  CHECK(free.stats.success && free.x.cols() == 6 && free.u.cols() == 1);
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < free.x.rows(); ++k)
+    worst = std::max(worst, loop_residual(chain, data, free.x.row(k).head(3).transpose()).norm());
+  const double drift = (free.energy.array() - free.energy[0]).abs().maxCoeff();
+  std::cout << "four-bar: loop error " << worst << ", energy drift " << drift << "\n";
+  CHECK(worst < 1e-9 && drift < 1e-8 * std::max(1.0, std::abs(free.energy[0])));
+  CHECK(free.x.col(0).maxCoeff() - free.x.col(0).minCoeff() > 1.0);  // the crank turns
+
+  // PD on the crank: at rest where the spring torque holds the mechanism's gravity torque
+  FunctionController crank_pd(1, [](double, const ConstVectorRef& x, VectorRef tau) {
+    tau[0] = 5.0 * (0.5 - x[0]) - 1.0 * x[3];
+  });
+  const SimulationResult settled = simulate(chain, x0, output_times(20.0, 1.0), crank_pd, options);
+  const VectorXd x = settled.x.bottomRows(1).transpose();
+  CHECK(x.tail(3).norm() < 1e-6 && loop_residual(chain, data, x.head(3)).norm() < 1e-9);
+  const VectorXd gravity = closed_chain_inverse_dynamics(chain, data, x.head(1), VectorXd::Zero(1), VectorXd::Zero(1),
+                                                         x.head(3));
+  CHECK_NEAR(settled.u(settled.u.rows() - 1, 0), gravity[0], 1e-6);
+  CHECK(std::abs(gravity[0]) > 0.1);
+}
+
+// Sizes, output times, steps and options are refused with std::invalid_argument; a diverging
+// state and an exhausted RK45 budget say where they stopped
+void bad_input_is_refused() {
+  const Model model = geared_tree(2, 28, false);
+  PD law(MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2), VectorXd::Zero(2));
+  const VectorXd x0 = VectorXd::Zero(4), times = output_times(0.1, 0.05);
+  SimulationOptions rk4;
+  rk4.dt = 1e-3;
+  using std::invalid_argument;
+  CHECK_THROWS(simulate(model, VectorXd::Zero(5), times, law, rk4), invalid_argument, "x0 has size 5, expected 4");
+  CHECK_THROWS(simulate(model, x0, VectorXd(), law, rk4), invalid_argument, "the output times are empty");
+  CHECK_THROWS(simulate(model, x0, Eigen::Vector3d(0.0, 0.2, 0.2), law, rk4), invalid_argument,
+               "the output times must increase strictly, got 0.20000000000000001 then 0.20000000000000001 at index 2");
+  CHECK_THROWS(simulate(model, x0, Eigen::Vector2d(0.3, 0.1), law, rk4), invalid_argument, "increase strictly");
+  CHECK_THROWS(simulate(model, x0, Eigen::Vector2d(-0.1, 0.1), law, rk4), invalid_argument,
+               "the output times must lie in [0, inf), got -0.10000000000000001 .. 0.10000000000000001");
+  CHECK_THROWS(simulate(model, x0, Eigen::Vector2d(0.0, INFINITY), law, rk4), invalid_argument, "[0, inf)");
+  CHECK_THROWS(simulate(model, x0, Eigen::Vector2d(0.0, NAN), law, rk4), invalid_argument, "increase strictly");
+  SimulationOptions no_step;
+  CHECK_THROWS(simulate(model, x0, times, law, no_step), invalid_argument, "rk4 needs dt > 0, got 0");
+  no_step.dt = NAN;
+  CHECK_THROWS(simulate(model, x0, times, law, no_step), invalid_argument, "rk4 needs dt > 0, got nan");
+  SimulationOptions effort = rk4;
+  effort.effort = VectorXd::Ones(3);
+  CHECK_THROWS(simulate(model, x0, times, law, effort), invalid_argument, "effort has size 3, expected 2");
+  effort.effort = Eigen::Vector2d(1.0, 0.0);
+  CHECK_THROWS(simulate(model, x0, times, law, effort), invalid_argument,
+               "effort[1] must be positive (or infinite), got 0");
+  SimulationOptions tolerances = rk4;  // checked whichever method runs
+  tolerances.adaptive.rtol = -1.0;
+  CHECK_THROWS(simulate(model, x0, times, law, tolerances), invalid_argument, "rtol and atol must be non-negative");
+  tolerances.adaptive.rtol = 1e-6;
+  tolerances.adaptive.max_steps = 0;
+  CHECK_THROWS(simulate(model, x0, times, law, tolerances), invalid_argument, "max_steps must be positive");
+  CHECK_THROWS(output_times(0.0, 0.1), invalid_argument, "output_times needs t_final > 0 and dt > 0");
+  CHECK_THROWS(output_times(1.0, -0.1), invalid_argument, "got t_final = 1, dt = -0.10000000000000001");
+  CHECK_THROWS(output_times(INFINITY, 0.1), invalid_argument, "t_final = inf");
+  FunctionController wrong_size(3, [](double, const ConstVectorRef&, VectorRef tau) { tau.setZero(); });
+  CHECK_THROWS(simulate(model, x0, times, wrong_size, rk4), invalid_argument,
+               "the controller's torque has size 3, expected 2");
+  CHECK_THROWS(simulate(MomentumSystem(model), VectorXd::Zero(3), times, law, rk4), invalid_argument, "x0 has size 3");
+  CHECK_THROWS(simulate(four_bar(), VectorXd::Zero(4), times, law, rk4), invalid_argument, "x0 has size 4, expected 6");
+
+  // a NaN torque from t = 0.05 on, first seen by the last stage of the step that ends there: the
+  // state is not finite at that output
+  FunctionController nan_at_output(2, [](double t, const ConstVectorRef&, VectorRef tau) {
+    tau.setConstant(t < 0.05 ? 0.0 : NAN);
+  });
+  CHECK_THROWS(simulate(model, x0, times, nan_at_output, rk4), std::domain_error,
+               "the simulation stopped after t = 0.050000000000000003: the state is not finite; if the state "
+               "diverged, a smaller dt or method 'rk45' helps");
+  // a torque that blows up: the dynamics fail on the way to the first output after t = 0
+  FunctionController blow_up(2, [](double, const ConstVectorRef& x, VectorRef tau) {
+    tau = 1e200 * (x.tail(2).array() + 1.0).matrix();
+  });
+  CHECK_THROWS(simulate(model, x0, times, blow_up, rk4), std::domain_error,
+               "the simulation stopped after t = 0: articulated inertia of joint 'joint1' is not positive at q = [");
+  CHECK_THROWS(simulate(model, x0, times, blow_up, rk4), std::domain_error,
+               "; if the state diverged, a smaller dt or method 'rk45' helps");
+  // RK45 out of its budget: the outputs reached, and why it stopped
+  SimulationOptions budget;
+  budget.method = Method::RK45;
+  budget.adaptive.max_steps = 3;
+  budget.adaptive.initial_step = 1e-3;
+  budget.adaptive.max_step = 1e-3;
+  const SimulationResult cut = simulate(model, x0, Eigen::Vector3d(0.0, 1e-3, 1.0), law, budget);
+  CHECK(!cut.stats.success && cut.t.size() == 2 && cut.x.rows() == 2 && cut.u.rows() == 2 && cut.energy.size() == 2);
+  CHECK(cut.stats.message.rfind("rk45 stopped at t = 0.003", 0) == 0);
+  CHECK_NEAR(std::stod(cut.stats.message.substr(20)), 3e-3, 1e-15);
+  CHECK(cut.stats.message.find(" before the output time 1: the step budget max_steps = 3 ran out") != std::string::npos);
+}
+
+// Allocations of a whole run: those of its setup, the same for 2 steps as for 1000, for 3 outputs
+// as for 300 (tests/cpp/allocation_counter.hpp counts every operator new and malloc)
+template <typename Run>
+void check_allocations_per_run(const std::string& name, const Run& run) {
+  const auto allocations = [&](double t_final, double dt, int outputs) {
+    const VectorXd times = VectorXd::LinSpaced(outputs, 0.0, t_final);
+    const long before = news + mallocs;
+    run(times, dt);
+    return news + mallocs - before;
+  };
+  allocations(0.02, 1e-2, 3);  // the first run's one-time allocations (static buffers)
+  const long few = allocations(0.02, 1e-2, 3), many_steps = allocations(0.1, 1e-4, 3),
+             many_outputs = allocations(0.1, 1e-2, 300);
+  std::cout << name << ": " << few << " allocations per run (" << many_steps << " over 1000 steps, " << many_outputs
+            << " over 300 outputs)\n";
+  CHECK(few > 0 && many_steps == few && many_outputs == few);
+}
+
+void no_allocation_per_step_or_output() {
+  Model model = geared_tree(4, 29, true);
+  const int N = model.dof();
+  Rng rng(12);
+  const Gains g = gains(N, rng);
+  PD pd(g.Kp, g.Kd, g.q_ref);
+  PDGravity pd_gravity(model, g.Kp, g.Kd, g.q_ref);
+  const VectorXd x0 = random_vector(rng, 2 * N, 0.3);
+  for (const Method method : {Method::RK4, Method::RK45}) {
+    const std::string suffix = method == Method::RK4 ? " (rk4)" : " (rk45)";
+    const auto options = [method](double dt) {
+      SimulationOptions o;
+      o.method = method;
+      o.dt = dt;
+      o.adaptive.max_step = dt;  // RK45 takes steps of at most dt too
+      return o;
+    };
+    check_allocations_per_run("PD" + suffix, [&](const VectorXd& t, double dt) { simulate(model, x0, t, pd, options(dt)); });
+    check_allocations_per_run("PD + gravity shortcut" + suffix,
+                              [&](const VectorXd& t, double dt) { simulate(model, x0, t, pd_gravity, options(dt)); });
+    check_allocations_per_run("PD + gravity, effort limits" + suffix, [&](const VectorXd& t, double dt) {
+      SimulationOptions o = options(dt);
+      o.effort = VectorXd::Constant(N, 5.0);
+      simulate(model, x0, t, pd_gravity, o);
+    });
+    check_allocations_per_run("momentum form" + suffix, [&](const VectorXd& t, double dt) {
+      simulate(MomentumSystem(model), x0, t, pd, options(dt));
+    });
+  }
+  // LuGre states, elastic joints and the closed chain, by RK4
+  Model lugre = model;
+  JointFriction f;
+  f.kind = JointFriction::Kind::LuGre;
+  f.coulomb_pos = f.coulomb_neg = 0.3;
+  f.sigma0 = 1e3;
+  f.sigma1 = 10.0;
+  lugre.set_friction(0, f);
+  VectorXd xz = VectorXd::Zero(3 * N);
+  xz.head(2 * N) = x0;
+  const auto rk4 = [](double dt) {
+    SimulationOptions o;
+    o.dt = dt;
+    return o;
+  };
+  check_allocations_per_run("LuGre states", [&](const VectorXd& t, double dt) { simulate(lugre, xz, t, pd, rk4(dt)); });
+  const Model elastic_model = reduced_elastic_model(random_tree(3, false, 30), VectorXd::Constant(3, 0.5));
+  const ElasticJoints springs(VectorXd::Constant(3, 300.0), VectorXd::Constant(3, 1.0));
+  ElasticPD elastic_pd(elastic_model, springs, 50.0 * MatrixXd::Identity(3, 3), 5.0 * MatrixXd::Identity(3, 3),
+                       VectorXd::Constant(3, 0.2));
+  check_allocations_per_run("elastic joints", [&](const VectorXd& t, double dt) {
+    simulate(ElasticSystem(elastic_model, springs), VectorXd::Zero(12), t, elastic_pd, rk4(dt));
+  });
+  const ClosedChain chain = four_bar();
+  ClosedChainData data(chain);
+  const VectorXd x_chain = assemble(chain, data, VectorXd::Constant(1, 1.0), VectorXd::Constant(1, 3.0),
+                                    Eigen::Vector3d(1.0, 1.2, -0.65));
+  FunctionController crank(1, [](double, const ConstVectorRef& x, VectorRef tau) { tau[0] = -x[3]; });
+  check_allocations_per_run("closed chain", [&](const VectorXd& t, double dt) { simulate(chain, x_chain, t, crank, rk4(dt)); });
+}
+
 }  // namespace
 
 int main() {
@@ -222,5 +703,15 @@ int main() {
   run("RK4 order", [&] { check_rk4_order(planar); });
   run("Dormand-Prince and momentum", [&] { check_dopri5_and_momentum(planar); });
   RUN(check_lugre_stick_slip);
+  RUN(output_times_are_reached_exactly);
+  RUN(rk4_agrees_with_rk45);
+  RUN(pd_gravity_shortcut_equals_the_explicit_law);
+  RUN(effort_limits_clip_the_torque);
+  RUN(momentum_form_equals_the_velocity_form);
+  RUN(energy_is_conserved_without_friction);
+  RUN(elastic_joints_simulate);
+  RUN(closed_chain_simulates);
+  RUN(bad_input_is_refused);
+  RUN(no_allocation_per_step_or_output);
   return exit_code();
 }
