@@ -6,6 +6,10 @@ batches. Every call ends in a result or a ValueError whose message names the arg
 float64 arrays. Non-numeric objects (strings, None inside object arrays) may also raise the
 TypeError of the argument conversion, which names the argument in the signature it prints.
 
+Robot.save and Robot.load meet bad paths, directories, files of other kinds and random bytes;
+deserialize_model meets random bytes and models' bytes with flipped bytes or cut short: each
+gives the same model back (its bytes written again are the bytes read) or a ValueError.
+
 Hypothesis runs derandomized (the same examples every run); ROBODYN_FUZZ_EXAMPLES=<n> runs a
 random campaign of n examples per test. The corpus tests/data/fuzz/api_cases.json replays
 interesting inputs. docs/robustness.md lists the rules.
@@ -17,6 +21,7 @@ import json
 import math
 import os
 import re
+import tempfile
 import warnings
 from pathlib import Path
 from typing import Any, Callable
@@ -27,6 +32,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import robodyn as rd
+from robodyn import _core
 from hand_models import four_bar
 
 CORPUS = Path(__file__).resolve().parents[1] / "data" / "fuzz" / "api_cases.json"
@@ -138,6 +144,7 @@ NOT_FUZZED_HERE = {
     "body_names", "frame_names", "joint_types", "gravity", "limits", "masses", "total_mass", "end_effector",
     "transmission", "rotor_inertia", "reflected_inertia", "from_mjcf", "to_urdf", "coordinate_map",
     "tree_joint_names", "set_coordinate_map",
+    "save", "load",  # files: test_save_and_load_write_and_read_models_or_raise_value_error
 }
 
 
@@ -541,3 +548,103 @@ def test_controller_parameters_simulate_or_raise_value_error(controller, data):
         return
     assert isinstance(error, ValueError), f"{type(error).__name__}: {error}"
     assert re.search(rf"\b{re.escape(name)}\b", str(error)) or defect == "complex", (name, defect, str(error))
+
+
+# ---- models as bytes and files ----
+MODELS = {  # every record of the format: frames, motors, static and LuGre friction, a coordinate map
+    "fuzz robot": ROBOT,
+    "elastic": ELASTIC.model,
+    "parallelogram": rd.models.get("parallelogram"),
+    "rotor bodies": rd.models.puma560().with_rotor_bodies(rotor_inertia=1e-4, gear_ratio=50.0, rotor_mass=0.3),
+}
+MODEL_BYTES = {name: _core.serialize_model(robot._model) for name, robot in MODELS.items()}
+HEADER = MODEL_BYTES["fuzz robot"][:12]  # the magic and the version
+
+
+def loads_as_itself_or_refuses(data: bytes) -> str:
+    """"ok" when the bytes load as a model whose bytes they are, "refused" on a ValueError."""
+    try:
+        model = _core.deserialize_model(data)
+    except ValueError as error:
+        assert str(error).startswith("serialized model: "), str(error)
+        return "refused"
+    assert _core.serialize_model(model) == data
+    return "ok"
+
+
+@given(data=st.one_of(st.binary(max_size=300), st.binary(max_size=600).map(lambda tail: HEADER + tail)))
+@fuzz(300)
+def test_random_bytes_deserialize_or_raise_value_error(data):
+    loads_as_itself_or_refuses(data)
+
+
+@given(name=st.sampled_from(sorted(MODEL_BYTES)), data=st.data())
+@fuzz(300)
+def test_flipped_and_cut_model_bytes_deserialize_or_raise_value_error(name, data):
+    original = bytearray(MODEL_BYTES[name])
+    for _ in range(data.draw(st.integers(1, 4))):
+        at = data.draw(st.integers(0, len(original) - 1))
+        original[at] ^= data.draw(st.integers(1, 255))
+    if data.draw(st.booleans()):
+        original = original[:data.draw(st.integers(0, len(original) - 1))]
+    loads_as_itself_or_refuses(bytes(original))
+
+
+def test_unchanged_model_bytes_load_as_themselves():
+    assert all(loads_as_itself_or_refuses(data) == "ok" for data in MODEL_BYTES.values())
+
+
+def flipped(data: bytes, at: int) -> bytes:
+    """`data` with every bit of byte `at` flipped."""
+    return data[:at] + bytes([data[at] ^ 0xFF]) + data[at + 1:]
+
+
+FILE_CASES = ["model", "model as str path", "missing file", "missing directory", "directory", "urdf text",
+              "empty file", "random bytes", "flipped model", "cut model", "not a path"]
+
+
+@given(case=st.sampled_from(FILE_CASES), name=st.sampled_from(sorted(MODELS)), data=st.data())
+@fuzz(150)
+def test_save_and_load_write_and_read_models_or_raise_value_error(case, name, data):
+    """Robot.save then Robot.load gives the same model; a path that cannot be written or read,
+    and a file that holds no model, raise ValueError naming the path (TypeError: not a path)."""
+    robot = MODELS[name]
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        path = folder / "robot.robodyn"
+        if case in ("model", "model as str path"):
+            target = str(path) if case == "model as str path" else path
+            robot.save(target)
+            loaded = rd.Robot.load(target)
+            assert type(loaded) is rd.Robot
+            assert _core.serialize_model(loaded._model) == MODEL_BYTES[name]
+            assert loaded.joint_names == robot.joint_names and loaded.frame_names == robot.frame_names
+            return
+        if case == "not a path":
+            bad = data.draw(st.sampled_from([None, 3, 2.5, ["robot.robodyn"]]))
+            for call in (lambda: robot.save(bad), lambda: rd.Robot.load(bad)):
+                with pytest.raises(TypeError):
+                    call()
+            return
+        if case in ("missing directory", "directory"):
+            target = folder / "no" / "such" if case == "missing directory" else folder
+            with pytest.raises(ValueError, match=f"cannot write model file '{re.escape(str(target))}': "):
+                robot.save(target)
+            reason = "no such file" if case == "missing directory" else "not a regular file"
+            with pytest.raises(ValueError, match=f"cannot read model file '{re.escape(str(target))}': {reason}"):
+                rd.Robot.load(target)
+            return
+        if case == "missing file":
+            with pytest.raises(ValueError, match=f"cannot read model file '{re.escape(str(path))}': no such file"):
+                rd.Robot.load(path)
+            return
+        contents = {
+            "urdf text": lambda: b'<?xml version="1.0"?>\n<robot name="arm"><link name="base"/></robot>\n',
+            "empty file": lambda: b"",
+            "random bytes": lambda: data.draw(st.binary(max_size=200)),
+            "flipped model": lambda: flipped(MODEL_BYTES[name], data.draw(st.integers(0, len(HEADER) - 1))),
+            "cut model": lambda: MODEL_BYTES[name][:data.draw(st.integers(0, len(MODEL_BYTES[name]) - 1))],
+        }[case]()
+        path.write_bytes(contents)
+        with pytest.raises(ValueError, match=f"^model file '{re.escape(str(path))}': serialized model: "):
+            rd.Robot.load(path)

@@ -1,9 +1,13 @@
 """Pickling: a Robot (and an ElasticJointRobot) that went through pickle is the same robot: every
 batch function of the core gives the same bits, every description (names, frames, limits,
-gravity, coordinate map, motors, friction) is equal; a corrupt model state raises ValueError."""
+gravity, coordinate map, motors, friction) is equal; the bytes of robodyn's model format that a
+Model pickles as are refused, with the precise reason, when corrupt."""
 
 import copy
+import math
 import pickle
+import re
+import struct
 
 import numpy as np
 import pytest
@@ -156,27 +160,131 @@ def test_workspace_is_rebuilt_and_copies_are_independent():
     assert not np.array_equal(copied.inverse_dynamics(q, q, q), tau)
 
 
-def corrupt(change):
-    """The ValueError of a Model state of the 2R changed by change(state)."""
-    state = rd.models.planar_2r()._model.__getstate__()
-    change(state)
+# ---- the bytes of a pickled Model: robodyn's binary model format (docs/architecture.md, "Serialization") ----
+MAGIC = b"\x89robodyn"
+HEADER = len(MAGIC) + 4  # the magic, then the format version (uint32)
+
+
+def u64(data: bytes, at: int) -> int:
+    return int.from_bytes(data[at:at + 8], "little")
+
+
+def string_end(data: bytes, at: int) -> int:
+    """The end of the length-prefixed string that starts at byte `at`."""
+    return at + 8 + u64(data, at)
+
+
+def body_offsets(data: bytes) -> list:
+    """Per body, where its parent (int32), mass and rotational inertia (f64) start: after the
+    header, the model's name, gravity (3 f64) and the body count, each body is its name and joint
+    name, parent and joint type (int32), X_tree (12 f64), m (1), h (3), I (9), the user frame
+    (12), the axis (3) and the limits (4)."""
+    at = string_end(data, HEADER) + 3 * 8
+    count, at = u64(data, at), at + 8
+    bodies = []
+    for _ in range(count):
+        at = string_end(data, string_end(data, at))
+        bodies.append({"parent": at, "mass": at + 8 + 12 * 8, "I": at + 8 + 16 * 8})
+        at += 8 + 44 * 8
+    return bodies
+
+
+def refusal(data) -> str:
+    """The ValueError of unpickling the Model state `data`, which deserialize_model gives too."""
     model = _core.Model.__new__(_core.Model)
     with pytest.raises(ValueError) as error:
-        model.__setstate__(state)
+        model.__setstate__(data)
+    if isinstance(data, bytes):
+        with pytest.raises(ValueError) as direct:
+            _core.deserialize_model(data)
+        assert str(direct.value) == str(error.value)
     return str(error.value)
 
 
-def test_corrupt_states_raise():
-    assert "no 'parent' entry" in corrupt(lambda s: s.pop("parent"))
-    assert "parent of body 1 is not below it" in corrupt(lambda s: s.update(parent=[-1, 1]))
-    assert "X_tree_r has shape (1, 3), expected (2, 3)" in corrupt(lambda s: s.update(X_tree_r=s["X_tree_r"][:1]))
-    assert "I must be finite" in corrupt(lambda s: s.update(I=np.full((2, 3, 3), np.nan)))
-    assert "format 7, this robodyn reads format 1" in corrupt(lambda s: s.update(format=7))
-    assert "'name' has the wrong type" in corrupt(lambda s: s.update(name=3.5))
-    assert "frame 'link1' is on no body" in corrupt(lambda s: s.update(frame_bodies=[-1, 4, 1, 1]))
-    assert "end_effector is not a frame" in corrupt(lambda s: s.update(end_effector=9))
-    assert "T has shape (3, 2), expected (2, 2)" in corrupt(lambda s: s.update(T=np.ones((3, 2))))
-    assert "coordinate_names has not N entries" in corrupt(lambda s: s.update(coordinate_names=["q1"]))
-    friction = np.zeros((2, 10))
-    friction[1, 0] = 2.0
-    assert "friction kind of coordinate 1 is not 0 or 1" in corrupt(lambda s: s.update(friction=friction))
+def planar_2r_bytes() -> bytes:
+    data = rd.models.planar_2r()._model.__getstate__()
+    assert isinstance(data, bytes) and data == _core.serialize_model(rd.models.planar_2r()._model)
+    return data
+
+
+def spliced(data: bytes, at: int, value: bytes) -> bytes:
+    return data[:at] + value + data[at + len(value):]
+
+
+def test_wrong_magic_and_unknown_version_are_refused():
+    data = planar_2r_bytes()
+    assert data.startswith(MAGIC) and int.from_bytes(data[8:12], "little") == 1
+    for bad in (b"\x89robodyX", b"GIF89a..", b"\x00" * 8):
+        assert refusal(bad + data[8:]) == (
+            "serialized model: header: not a robodyn model (it does not start with the magic bytes \\x89robodyn)")
+    assert refusal(b"<?xml") == (
+        "serialized model: header: not a robodyn model (it does not start with the magic bytes \\x89robodyn)")
+    for version in (0, 2, 7, 2**32 - 1):
+        assert refusal(spliced(data, 8, version.to_bytes(4, "little"))) == (
+            f"serialized model: header: format version {version} is unknown; this robodyn reads version 1")
+
+
+TRUNCATED = re.compile(r"serialized model: (.+), (.+) at byte (\d+): (?:truncated: needs (\d+) bytes, (\d+) remain"
+                       r"|the count (\d+) does not fit in the (\d+) bytes that remain \(at least (\d+) each\)"
+                       r"|the length (\d+) exceeds the (\d+) bytes that remain)")
+
+
+@pytest.mark.parametrize("model", ["planar_2r", "fuzz robot"])
+def test_every_truncation_is_refused_where_the_bytes_end(model):
+    """Each prefix of the bytes is refused by the read that runs past its end: the field's byte
+    offset and the bytes said to remain add up to the prefix's length, and what is needed exceeds it."""
+    robot = rd.models.planar_2r() if model == "planar_2r" else with_motors_and_friction(rd.models.puma560(), True)
+    data = _core.serialize_model(robot._model)
+    for length in range(len(data)):
+        message = refusal(data[:length])
+        match = TRUNCATED.fullmatch(message)
+        assert match, (length, message)
+        at = int(match[3])
+        needs, remain, count, count_remain, each, text, text_remain = (
+            None if g is None else int(g) for g in match.groups()[3:])
+        if needs is not None:  # a field of `needs` bytes at `at`
+            assert at + remain == length and needs > remain, (length, message)
+        elif count is not None:  # a count (8 bytes) at `at`, then too few bytes for its entries
+            assert at + 8 + count_remain == length and count * each > count_remain and count > 0, (length, message)
+        else:  # a string's length (8 bytes) at `at`, then too few bytes for it
+            assert at + 8 + text_remain == length and text > text_remain, (length, message)
+
+
+def test_trailing_bytes_are_refused():
+    data = planar_2r_bytes()
+    assert refusal(data + b"\x00") == (
+        f"serialized model: trailing data: 1 byte(s) after the end of the model at byte {len(data)}")
+    assert refusal(data + data) == (
+        f"serialized model: trailing data: {len(data)} byte(s) after the end of the model at byte {len(data)}")
+
+
+def test_values_the_builders_refuse_are_refused_in_the_bytes():
+    data = planar_2r_bytes()
+    bodies = body_offsets(data)
+    assert len(bodies) == 2
+    nan = struct.pack("<d", math.nan)
+    assert refusal(spliced(data, bodies[1]["I"] + 4 * 8, nan)) == (
+        "serialized model: body 1 'link2': rotational inertia must be finite")
+    assert refusal(spliced(data, bodies[0]["mass"], nan)) == (
+        "serialized model: body 0 'link1': mass nan must be finite and non-negative")
+    assert refusal(spliced(data, bodies[0]["mass"], struct.pack("<d", -1.0))) == (
+        "serialized model: body 0 'link1': mass -1 must be finite and non-negative")
+    # a name that is not UTF-8 is quoted with its bytes escaped
+    unreadable = spliced(spliced(data, bodies[0]["mass"], struct.pack("<d", -1.0)), data.index(b"link1"), b"\xec")
+    assert refusal(unreadable) == (
+        "serialized model: body 0 '\\xecink1': mass -1 must be finite and non-negative")
+    for parent in (1, 2, -2):
+        assert refusal(spliced(data, bodies[1]["parent"], struct.pack("<i", parent))) == (
+            f"serialized model: body 1 'link2': parent {parent} is neither the base (-1) nor a body before it")
+    # the offsets are those of the fields: the unchanged bytes load, and the mass read back is the one written
+    assert _core.deserialize_model(data).masses.tolist() == list(
+        struct.unpack("<d", data[b["mass"]:b["mass"] + 8])[0] for b in bodies)
+
+
+def test_an_old_dict_state_says_to_pickle_again():
+    expected = ("Model state: expected the bytes of robodyn's model format, got {} (pickles of robodyn before the "
+                "binary format do not load: pickle the model again)")
+    old = {"format": 1, "name": "planar_2r", "parent": [-1, 0]}
+    assert refusal(old) == expected.format("dict")
+    assert refusal([1, 2]) == expected.format("list")
+    assert refusal("\x89robodyn") == expected.format("str")
