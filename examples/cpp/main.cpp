@@ -5,29 +5,7 @@
 
 #include <robodyn/robodyn.hpp>
 
-namespace {
-
-// Two uniform thin rods in the vertical x-y plane, gravity along -y, joints about z.
-robodyn::Model planar_2r() {
-  const double m1 = 2.0, m2 = 1.0, l1 = 0.5, l2 = 0.5;
-  robodyn::Model model("base");
-  model.set_gravity(robodyn::Vector3d(0.0, -9.81, 0.0));
-  const auto rod = [](double m, double l) {
-    robodyn::BodyInertia b;
-    b.mass = m;
-    b.com = robodyn::Vector3d(l / 2, 0.0, 0.0);
-    b.inertia = robodyn::Vector3d(0.0, m * l * l / 12, m * l * l / 12).asDiagonal();
-    return b;
-  };
-  const robodyn::Placement elbow{robodyn::Matrix3d::Identity(), robodyn::Vector3d(l1, 0.0, 0.0)};
-  model.add_body("link1", "base", "joint1", robodyn::JointType::Revolute, robodyn::Vector3d::UnitZ(), {},
-                 rod(m1, l1));
-  model.add_body("link2", "link1", "joint2", robodyn::JointType::Revolute, robodyn::Vector3d::UnitZ(), elbow,
-                 rod(m2, l2));
-  return model;
-}
-
-}  // namespace
+#include "planar_2r.hpp"
 
 int main(int argc, char** argv) {
   try {

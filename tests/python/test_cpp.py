@@ -1,6 +1,7 @@
 """The installed C++ library, used the way a C++ project uses it.
 
-The consumer example (examples/cpp) and the C++ test suite (tests/cpp) are configured as
+The consumer examples (examples/cpp: dynamics at one state; simulation, save and load of a model)
+and the C++ test suite (tests/cpp) are configured as
 stand-alone CMake projects whose only prefix is ``robodyn.cmake_prefix()``: the installed
 robodynConfig.cmake must find Eigen (the cmeel-eigen wheel) on its own, and the installed
 library must find urdfdom at run time through its RPATH (no LD_LIBRARY_PATH).
@@ -15,6 +16,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import robodyn as rd
 
@@ -73,13 +75,19 @@ def planar_2r_mass_matrix(q2: float) -> np.ndarray:
     return np.array([[a1 + 2 * a2 * c2, a3 + a2 * c2], [a3 + a2 * c2, a3]])
 
 
-def test_consumer_example(tmp_path):
-    build_dir = tmp_path / "example"
+@pytest.fixture(scope="module")
+def examples(tmp_path_factory) -> Path:
+    """The build folder of examples/cpp, built once against the installed package."""
+    build_dir = tmp_path_factory.mktemp("examples")
     build(ROOT / "examples" / "cpp", build_dir)
+    return build_dir
+
+
+def test_consumer_example(examples, tmp_path):
     # Eigen came through the HINTS of the installed robodynConfig.cmake, from the cmeel wheel
-    eigen_dir = Path(cache_entry(build_dir, "Eigen3_DIR")).resolve()
+    eigen_dir = Path(cache_entry(examples, "Eigen3_DIR")).resolve()
     assert "cmeel.prefix" in eigen_dir.parts, eigen_dir
-    app = build_dir / "app"
+    app = examples / "app"
 
     # the built-in planar 2R against the closed form
     out = parse(run([app]))
@@ -100,6 +108,51 @@ def test_consumer_example(tmp_path):
     np.testing.assert_allclose(out["M"].reshape(n, n), robot.mass_matrix(q), rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(out["qdd_aba"], qdd, rtol=1e-10)
     np.testing.assert_allclose(out["qdd_cholesky"], qdd, rtol=1e-10)
+
+
+def regulated(robot: rd.Robot) -> rd.simulation.SimulationResult:
+    """The example's run in Python: PD + gravity (Kp = 50, Kd = 10) for 2 s by RK4, dt = 1 ms,
+    outputs every 10 ms, from q0_i = 0.1 (i + 1) at rest towards q_ref_i = 0.5."""
+    n = robot.dof
+    control = rd.control.PDGravity(Kp=np.full(n, 50.0), Kd=np.full(n, 10.0), q_ref=np.full(n, 0.5))
+    x0 = np.concatenate([0.1 * np.arange(1, n + 1), np.zeros(n)])
+    return rd.simulate(robot, x0, t_final=2.0, dt=1e-3, t_eval=np.linspace(0.0, 2.0, 201), control=control)
+
+
+def test_simulate_and_save_example(examples, tmp_path):
+    """robodyn::simulate, save_model and load_model from C++: the file loads in Python as the
+    same model, and rd.simulate of it gives the C++ run."""
+    program = examples / "simulate_and_save"
+    saved = tmp_path / "2r.robodyn"
+    out = parse(run([program, saved]))
+    assert out["dof"].tolist() == [2] and out["outputs"].tolist() == [201] and out["steps"].tolist() == [2000]
+    assert out["t_final"].tolist() == [2.0] and out["reloaded_same_run"].tolist() == [1]
+    assert out["bytes"].tolist() == [saved.stat().st_size]
+    robot = rd.Robot.load(saved)
+    assert robot.name == "planar_2r" and robot.joint_names == ["joint1", "joint2"]
+    np.testing.assert_allclose(robot.mass_matrix([0.0, 0.7]), planar_2r_mass_matrix(0.7), rtol=1e-14)
+    python = regulated(robot)
+    np.testing.assert_allclose(out["x_final"], python.x[-1], rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(out["u_final"], python.u[-1], rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(out["energy"], python.energy[[0, -1]], rtol=1e-10)
+    np.testing.assert_allclose(out["x_final"][:2], [0.5, 0.5], atol=1e-3)  # PD + gravity: at the reference
+    assert np.abs(out["x_final"][2:]).max() < 1e-2
+
+    # a URDF: the saved model is the one Python loads from the same file, field for field
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(ARM_URDF)
+    out = parse(run([program, tmp_path / "arm.robodyn", urdf]))
+    assert out["dof"].tolist() == [3] and out["reloaded_same_run"].tolist() == [1]
+    loaded, parsed = rd.Robot.load(tmp_path / "arm.robodyn"), rd.Robot.from_urdf(str(urdf))
+    assert rd._core.serialize_model(loaded._model) == rd._core.serialize_model(parsed._model)
+    np.testing.assert_allclose(out["x_final"], regulated(parsed).x[-1], rtol=1e-10, atol=1e-12)
+
+    # a file that cannot be written, a bad URDF: a message and exit status 1
+    failed = subprocess.run([str(program), str(tmp_path)], env=clean_env(), capture_output=True, text=True)
+    assert failed.returncode == 1 and f"error: cannot write model file '{tmp_path}'" in failed.stderr
+    failed = subprocess.run([str(program), str(saved), str(tmp_path / "none.urdf")], env=clean_env(),
+                            capture_output=True, text=True)
+    assert failed.returncode == 1 and failed.stderr.startswith("error: ")
 
 
 def test_cpp_suite(tmp_path):
