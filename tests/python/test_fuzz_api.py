@@ -143,15 +143,15 @@ NOT_FUZZED_HERE = {
     "with_rotor_bodies", "coordinate_change", "inertial_parameters", "friction", "name", "dof", "joint_names",
     "body_names", "frame_names", "joint_types", "gravity", "limits", "masses", "total_mass", "end_effector",
     "transmission", "rotor_inertia", "reflected_inertia", "from_mjcf", "to_urdf", "coordinate_map",
-    "tree_joint_names", "set_coordinate_map",
+    "tree_joint_names", "set_coordinate_map", "model", "from_model",
     "save", "load",  # files: test_save_and_load_write_and_read_models_or_raise_value_error
 }
 
 
 # ElasticJointRobot and ClosedChainRobot members without array inputs (descriptions, copies)
-NOT_FUZZED_ELASTIC = {"dof", "stiffness", "damping", "motor_inertia"}
+NOT_FUZZED_ELASTIC = {"dof", "stiffness", "damping", "motor_inertia", "elastic_joints"}
 NOT_FUZZED_CHAIN = {"name", "dof", "tree_dof", "constraints", "actuated", "passive", "joint_names", "limits", "loops",
-                    "baumgarte", "q_guess"}
+                    "baumgarte", "q_guess", "chain"}
 
 
 def public_members(cls: type) -> set:

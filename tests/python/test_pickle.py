@@ -137,7 +137,7 @@ def test_elastic_joint_robot(kind):
     assert copied.kind == kind and copied._data is None
     assert np.array_equal(copied.stiffness, ej.stiffness) and np.array_equal(copied.damping, ej.damping)
     assert np.array_equal(copied.motor_inertia, ej.motor_inertia)
-    assert copied.model._model is copied._core_model  # shared, as in the original
+    assert copied.model.model is copied._model  # shared, as in the original
     assert_same_robot(ej.model, copied.model, ej, copied)
     assert_same_robot(ej.rigid, copied.rigid)
     x = np.random.default_rng(2).uniform(-1.0, 1.0, 12)
