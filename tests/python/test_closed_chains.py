@@ -325,6 +325,104 @@ def test_parallelogram_by_loop_constraints_equals_the_coordinate_map():
                                    arm.forward_dynamics(near, QD[:5], TAU[:5]), rtol=1e-10, atol=1e-10)
 
 
+
+# ---- two loops: two five-bars sharing a link, against Lagrange multipliers ----
+def two_five_bars(alpha=3.0, beta=7.0, **options):
+    """Arms a (a1, a2), b (b1, b2) and c (c1, c2) from base joints at x = 0, 0.3 and 0.8 in the
+    vertical x-y plane; the tip of a2 pinned to b2 and the tip of c2 pinned further along b2, where
+    they lie at Q_STAR. Six joints, two planar loops, actuated a1 and b1."""
+    tree = rd.Robot(gravity=(0.0, -9.81, 0.0))
+    for name, parent, x, m, d in (("a1", "base", 0.0, 1.0, 0.2), ("a2", "a1", 0.5, 0.8, 0.3),
+                                  ("b1", "base", 0.3, 1.2, 0.25), ("b2", "b1", 0.5, 0.9, 0.35),
+                                  ("c1", "base", 0.8, 0.7, 0.2), ("c2", "c1", 0.45, 0.6, 0.25)):
+        tree.add_body(name, parent=parent, origin=shifted(x), mass=m, com=(d, 0, 0),
+                      inertia=np.diag([0.002, 0.02, 0.02]), joint_name=f"{name}_joint")
+    tree.add_frame("a2_tip", "a2", shifted(0.6))
+    tree.add_frame("c2_tip", "c2", shifted(0.55))
+    b2 = tree.frame_placement(Q_STAR, "b2")
+    for tip, name in (("a2_tip", "b2_a"), ("c2_tip", "b2_c")):
+        tree.add_frame(name, "b2", shifted(*(b2[:3, :3].T @ (tree.frame_placement(Q_STAR, tip)[:3, 3] - b2[:3, 3]))))
+    return rd.ClosedChainRobot(tree, loops=[("a2_tip", "b2_a"), ("c2_tip", "b2_c")], actuated=["a1_joint", "b1_joint"],
+                               q_guess=Q_STAR, alpha=alpha, beta=beta, **options)
+
+
+Q_STAR = np.array([1.9, -1.3, 1.1, 0.4, 1.3, 1.2])
+
+
+def shifted(x, y=0.0, z=0.0):
+    origin = np.eye(4)
+    origin[:3, 3] = x, y, z
+    return origin
+
+
+def residual(chain, q):
+    """phi(q): the in-plane offsets of the loops' frames, from the tree's frame placements."""
+    return np.concatenate([(chain.tree.frame_placement(q, a) - chain.tree.frame_placement(q, b))[:2, 3]
+                           for a, b, _ in chain.loops])
+
+
+def directional(f, x, v, h=1e-3):
+    """(d/dt, d^2/dt^2) f(x + t v) at t = 0, fourth-order central differences."""
+    f1, f_1, f2, f_2 = f(x + h * v), f(x - h * v), f(x + 2 * h * v), f(x - 2 * h * v)
+    return (8 * (f1 - f_1) - (f2 - f_2)) / (12 * h), (16 * (f1 + f_1) - (f2 + f_2) - 30 * f(x)) / (12 * h * h)
+
+
+def lagrange(chain, q, qd, tau_act):
+    """[M, -K^T; K, 0] [qdd; lambda] = [S tau - h; -Kdot qd - 2 alpha K qd - beta^2 phi], with the
+    tree's M and h and K, Kdot qd by finite differences of the frame placements."""
+    N, m = chain.tree_dof, chain.constraints
+    K = np.column_stack([directional(lambda x: residual(chain, x), q, np.eye(N)[k])[0] for k in range(N)])
+    bias = directional(lambda x: residual(chain, x), q, qd)[1]
+    alpha, beta = chain.baumgarte
+    tau = np.zeros(N)
+    tau[chain.actuated] = tau_act
+    kkt = np.block([[chain.tree.mass_matrix(q), -K.T], [K, np.zeros((m, m))]])
+    rhs = np.concatenate([tau - chain.tree.nonlinear_effects(q, qd),
+                          -bias - 2 * alpha * K @ qd - beta**2 * residual(chain, q)])
+    x = np.linalg.solve(kkt, rhs)
+    return x[:N], x[N:]
+
+
+def test_two_loops_against_lagrange_multipliers():
+    chain = two_five_bars()
+    assert (chain.tree_dof, chain.constraints, chain.dof) == (6, 4, 2)
+    for _, _, D in chain.loops:
+        np.testing.assert_array_equal(D, [[1, 0, 0], [0, 1, 0]])
+    np.testing.assert_allclose(chain.loop_residual(Q_STAR), 0.0, atol=1e-15)
+    rng = np.random.default_rng(14)
+    # off the loops: the Baumgarte terms act
+    q, qd, tau = Q_STAR + rng.uniform(-0.2, 0.2, 6), rng.normal(size=6), rng.normal(scale=5.0, size=2)
+    np.testing.assert_allclose(chain.loop_residual(q), residual(chain, q), atol=1e-15)
+    qdd, lam = chain.constrained_dynamics(q, qd, tau)
+    qdd_oracle, lam_oracle = lagrange(chain, q, qd, tau)
+    np.testing.assert_allclose(qdd, qdd_oracle, rtol=1e-8, atol=1e-8)
+    np.testing.assert_allclose(lam, lam_oracle, rtol=1e-8, atol=1e-8)
+    # closed states: W by differences of the assembly, forward and inverse dynamics
+    Q = Q_STAR[[0, 2]] + rng.uniform(-0.05, 0.05, (3, 2))
+    QD, TAU = rng.normal(size=(3, 2)), rng.normal(scale=5.0, size=(3, 2))
+    for q_act, qd_act, tau in zip(Q, QD, TAU):
+        x = chain.state(q_act, qd_act)
+        assert chain.loop_error(x) <= 1e-12 * chain.chain.length_scale
+        W = np.column_stack([directional(chain.solve_positions, q_act, e)[0] for e in np.eye(2)])
+        np.testing.assert_allclose(chain.velocity_map(x[:6]), W, rtol=1e-8, atol=1e-9)
+        qdd_a = lagrange(chain, x[:6], x[6:], tau)[0][chain.actuated]
+        np.testing.assert_allclose(chain.forward_dynamics(q_act, qd_act, tau), qdd_a, rtol=1e-7, atol=1e-8)
+        np.testing.assert_allclose(chain.inverse_dynamics(q_act, qd_act, qdd_a), tau, rtol=1e-7, atol=1e-8)
+    np.testing.assert_allclose(chain.forward_dynamics(Q, QD, TAU),
+                               [chain.forward_dynamics(*row) for row in zip(Q, QD, TAU)], rtol=1e-14, atol=1e-14)
+
+
+def test_two_loops_assembly_tolerance():
+    """Newton stops within tolerance * length scale, then takes one more step (to round-off); when
+    the iterations run out first it says how far it got and the tolerance it needed."""
+    rng = np.random.default_rng(15)
+    q_act, guess = Q_STAR[[0, 2]] + rng.uniform(-0.05, 0.05, 2), Q_STAR + rng.uniform(-0.1, 0.1, 6)
+    for tolerance in (1e-12, 1e-9):
+        q = two_five_bars(tolerance=tolerance).solve_positions(q_act, guess)
+        assert np.abs(residual(two_five_bars(), q)).max() <= 1e-13 * two_five_bars().chain.length_scale
+    with pytest.raises(ValueError, match=r"do not close from this guess \(\|phi\| = .* after Newton; tolerance"):
+        two_five_bars(max_iterations=1).solve_positions(q_act, guess)
+
 # ---- simulation: the loops stay closed, the energy of a free chain is conserved ----
 FIVE_BAR = dict(a=[0.4, 0.4, 0.6, 0.6], l0=0.2, m=[1.5, 1.2, 0.8, 0.7], d=[0.2, 0.18, 0.3, 0.25],
                 I=[0.03, 0.02, 0.025, 0.02], g0=9.81)

@@ -9,6 +9,8 @@ import itertools
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.linalg import solve_triangular
+from scipy.optimize import lsq_linear
 
 import robodyn as rd
 
@@ -377,6 +379,172 @@ def test_stiction_batch_equals_loop():
                                robot.forward_dynamics(Q, QD, TAU), rtol=1e-12, atol=1e-12)
 
 
+
+# ---- the stuck set against bounded least squares, and its boundaries ----
+
+def break_away_levels(robot):
+    """(upper, lower) break-away magnitudes per joint: F_S where set, else the Coulomb levels."""
+    F = robot.friction
+    return (np.where(F.breakaway > 0, F.breakaway, F.coulomb),
+            np.where(F.breakaway > 0, F.breakaway, F.coulomb_negative))
+
+
+def stiction_by_least_squares(robot, q, qd, tau, threshold):
+    """forward_dynamics_stiction by another route. The joints at rest R (|qd_i| < threshold, a
+    break-away level on either side) take the friction f_R that minimizes 1/2 (b - f)^T M^-1 (b - f)
+    within their levels, b = tau - c - g - the other joints' friction (whose optimality conditions
+    are Karnopp's stick/slip conditions): with M = L L^T the bounded least-squares problem
+    min |L^-1 (b - f)|, solved by SciPy's BVLS. qdd = M^-1 (b - f). Returns (qdd, friction, rest)."""
+    upper, lower = break_away_levels(robot)
+    rest = (np.abs(qd) < threshold) & ((upper > 0) | (lower > 0))
+    friction = np.where(rest, 0.0, robot.friction_torque(qd))
+    b = tau - robot.nonlinear_effects(q, qd) - friction
+    M = robot.mass_matrix(q)
+    L = np.linalg.cholesky(M)
+    if rest.any():
+        A = solve_triangular(L, np.eye(len(q))[:, rest], lower=True)
+        fit = lsq_linear(A, solve_triangular(L, b, lower=True), bounds=(-lower[rest], upper[rest]), method="bvls",
+                         tol=1e-15)
+        friction[rest] = fit.x
+    return np.linalg.solve(M, tau - robot.nonlinear_effects(q, qd) - friction), friction, rest
+
+
+def random_friction(robot, rng):
+    """Per joint one of: none, viscous only, symmetric or asymmetric Coulomb, one-sided Coulomb,
+    a Stribeck break-away level."""
+    n = robot.dof
+    viscous, coulomb, negative, breakaway = (np.zeros(n) for _ in range(4))
+    for i, kind in enumerate(rng.integers(0, 6, n)):
+        level = rng.uniform(0.5, 2.0)
+        if kind == 1:
+            viscous[i] = rng.uniform(0.1, 1.0)
+        elif kind == 2:
+            coulomb[i] = negative[i] = level
+        elif kind == 3:
+            coulomb[i], negative[i] = level, rng.uniform(0.5, 2.0)
+        elif kind == 4:
+            (coulomb, negative)[rng.integers(0, 2)][i] = level
+        elif kind == 5:
+            viscous[i], coulomb[i], negative[i] = 0.3, level, rng.uniform(0.5, 2.0)
+            breakaway[i] = 1.3 * max(coulomb[i], negative[i])
+    robot.set_friction(viscous=viscous, coulomb=coulomb, coulomb_negative=negative, breakaway=breakaway,
+                       stribeck_velocity=0.01)
+
+
+def test_stuck_set_matches_bounded_least_squares():
+    """Random chains of 4 to 7 joints with every kind of friction, joints at rest, creeping inside the
+    velocity band or moving, torques of the size of the friction levels: qdd and friction agree with
+    the least-squares solution, and the stuck flags where that solution is clear (qdd_i = 0 inside
+    the levels, or qdd_i away from 0)."""
+    threshold, sizes = 1e-3, set()
+    for seed in range(40):
+        rng = np.random.default_rng(seed)
+        n = 4 + seed % 4
+        robot = random_chain(n, 100 + seed)
+        random_friction(robot, rng)
+        q = rng.uniform(-1, 1, n)
+        qd = rng.choice([0.0, 0.5 * threshold, -0.5 * threshold, 0.5, -0.5], n, p=[0.5, 0.1, 0.1, 0.15, 0.15])
+        tau = robot.nonlinear_effects(q, qd) + rng.normal(scale=1.5, size=n)
+        qdd, friction, rest = stiction_by_least_squares(robot, q, qd, tau, threshold)
+        result = robot.forward_dynamics_stiction(q, qd, tau, velocity_threshold=threshold)
+        np.testing.assert_allclose(result.qdd, qdd, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(result.friction, friction, rtol=1e-9, atol=1e-9)
+        upper, lower = break_away_levels(robot)
+        stuck = rest & (np.abs(qdd) < 1e-9)
+        inside = (friction < upper - 1e-6) & (friction > -lower + 1e-6)
+        assert np.all(~rest | (stuck & inside) | (np.abs(qdd) > 1e-6)), f"seed {seed}: a joint on the edge of its mode"
+        np.testing.assert_array_equal(result.stuck, stuck, err_msg=f"seed {seed}")
+        sizes.add((int(rest.sum()), int(stuck.sum())))
+    # several at rest: all stuck, some stuck, none stuck
+    assert {s for s in sizes if s[0] == s[1] and s[0] > 2} and {s for s in sizes if 0 < s[1] < s[0]}
+    assert {s for s in sizes if s[0] > 1 and s[1] == 0}
+
+
+def test_velocity_band_is_open():
+    """|qd| < threshold is at rest: at the threshold itself the block moves with Coulomb friction."""
+    m, threshold = 2.0, 1e-4
+    robot = slider(mass=m)
+    robot.set_friction(coulomb=1.0, coulomb_negative=0.6)
+    for v, level in ((threshold, 1.0), (-threshold, -0.6)):
+        r = robot.forward_dynamics_stiction([0.0], [v], [0.5], velocity_threshold=threshold)
+        assert (r.friction[0], bool(r.stuck[0])) == (level, False)
+        assert r.qdd[0] == pytest.approx((0.5 - level) / m, rel=1e-15)
+        r = robot.forward_dynamics_stiction([0.0], [np.nextafter(v, 0.0)], [0.5], velocity_threshold=threshold)
+        assert (r.qdd[0], r.friction[0], bool(r.stuck[0])) == (0.0, 0.5, True)
+    # a zero threshold: nothing is at rest, not even qd = 0 (where sgn(0) = 0 gives no friction)
+    r = robot.forward_dynamics_stiction([0.0], [0.0], [0.5], velocity_threshold=0.0)
+    assert (r.friction[0], bool(r.stuck[0])) == (0.0, False)
+    assert r.qdd[0] == pytest.approx(0.5 / m, rel=1e-15)
+
+
+def test_joints_without_break_away_levels_are_never_stuck():
+    """Block 0 has Coulomb friction, block 1 none, block 2 viscous friction only (creeping inside
+    the band, where it keeps its viscous torque): only block 0 sticks."""
+    masses, v = np.array([1.0, 2.0, 4.0]), 5e-5
+    robot = sliders(3, masses)
+    robot.set_friction(viscous=[0.0, 0.0, 0.3], coulomb=[1.0, 0.0, 0.0])
+    r = robot.forward_dynamics_stiction(np.zeros(3), [0.0, 0.0, v], [0.5, 0.0, 0.2], velocity_threshold=1e-4)
+    np.testing.assert_array_equal(r.stuck, [True, False, False])
+    np.testing.assert_array_equal(r.friction, [0.5, 0.0, 0.3 * v])
+    np.testing.assert_allclose(r.qdd, [0.0, 0.0, (0.2 - 0.3 * v) / 4.0], rtol=1e-15, atol=0.0)
+    # without any friction: plain forward dynamics, nothing stuck
+    robot.set_friction()
+    r = robot.forward_dynamics_stiction(np.zeros(3), np.zeros(3), [0.5, 0.0, -0.2])
+    assert not r.stuck.any()
+    np.testing.assert_allclose(r.qdd, [0.5, 0.0, -0.05], rtol=1e-15, atol=0.0)
+
+
+@pytest.mark.parametrize("positive, negative", [(1.0, 0.0), (0.0, 1.0)])
+def test_friction_on_one_side_only(positive, negative):
+    """A level on one side holds the block against pushes that way; the other way it slides freely."""
+    m = 2.0
+    robot = slider(mass=m)
+    robot.set_friction(coulomb=positive, coulomb_negative=negative)
+    for tau in (0.5, -0.5):
+        r = robot.forward_dynamics_stiction([0.0], [0.0], [tau])
+        level = positive if tau > 0 else negative
+        if level:
+            assert (r.qdd[0], r.friction[0], bool(r.stuck[0])) == (0.0, tau, True)
+        else:
+            assert (r.friction[0], bool(r.stuck[0])) == (0.0, False)
+            assert r.qdd[0] == pytest.approx(tau / m, rel=1e-15)
+
+
+def test_pushed_exactly_to_the_break_away_level_it_holds():
+    """Karnopp: |f| <= F_S sticks. Each joint of a chain under gravity pushed to its level (tau = g
+    + s F, the subtraction tau - g off by the round-off of g) stays stuck; 1e-10 F beyond its level,
+    one joint breaks away (friction at the level, qdd along the push) while the others hold."""
+    robot = random_chain(4, 7)
+    robot.gravity = [0.0, 0.0, -60.0]
+    levels = np.array([1.0, 1.3, 0.7, 1.1])
+    robot.set_friction(coulomb=levels)
+    rng = np.random.default_rng(3)
+    for _ in range(25):
+        q, s = rng.uniform(-2, 2, 4), rng.choice([-1.0, 1.0], 4)
+        g = robot.gravity_torque(q)
+        r = robot.forward_dynamics_stiction(q, np.zeros(4), g + s * levels)
+        assert r.stuck.all() and not r.qdd.any()
+        np.testing.assert_allclose(r.friction, s * levels, rtol=1e-13)
+        j = rng.integers(0, 4)
+        push = 0.5 * s * levels
+        push[j] = s[j] * levels[j] * (1 + 1e-10)
+        r = robot.forward_dynamics_stiction(q, np.zeros(4), g + push)
+        np.testing.assert_array_equal(r.stuck, np.arange(4) != j)
+        assert r.friction[j] == s[j] * levels[j] and s[j] * r.qdd[j] > 0.0
+        qdd, friction, _ = stiction_by_least_squares(robot, q, np.zeros(4), g + push, 1e-4)
+        np.testing.assert_allclose(r.qdd, qdd, atol=1e-12)
+
+
+def test_break_away_by_a_hair_beside_a_fast_joint():
+    """A block 1e-11 of its level past it breaks away (qdd = 1e-11 m/s^2) while a light block slides
+    fast beside it (qdd = 100): a slip is judged on its own acceleration's sign, not on its size."""
+    robot = sliders(2, [0.01, 1.0])
+    robot.set_friction(coulomb=1.0)
+    r = robot.forward_dynamics_stiction([0.0, 0.0], [0.5, 0.0], [2.0, 1.0 + 1e-11])
+    np.testing.assert_array_equal(r.stuck, [False, False])
+    np.testing.assert_array_equal(r.friction, [1.0, 1.0])
+    np.testing.assert_allclose(r.qdd, [100.0, 1e-11], rtol=1e-4)
+
 # ---- bad input ----
 
 @pytest.mark.parametrize("parameters, message", [
@@ -408,7 +576,8 @@ def test_bad_friction_inputs_raise_value_error():
         robot.friction_torque([1.0, 2.0, 3.0])
     with pytest.raises(ValueError, match="z"):
         robot.lugre_friction([1.0, 2.0], [[0.0, 0.0]])
-    with pytest.raises(ValueError, match="velocity_threshold"):
-        robot.forward_dynamics_stiction([0.0, 0.0], [0.0, 0.0], [1.0, 1.0], velocity_threshold=-1.0)
+    for threshold in (-1.0, np.inf, np.nan):
+        with pytest.raises(ValueError, match="velocity_threshold must be finite and non-negative"):
+            robot.forward_dynamics_stiction([0.0, 0.0], [0.0, 0.0], [1.0, 1.0], velocity_threshold=threshold)
     with pytest.raises(ValueError, match="tau"):
         robot.forward_dynamics_stiction(np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((3, 2)))
