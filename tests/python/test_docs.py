@@ -16,7 +16,7 @@ TEXT_SUFFIXES = {".py", ".pyi", ".cpp", ".hpp", ".md", ".txt", ".toml", ".sh", "
 PATH = re.compile(r"(?<![\w/.-])((?:docs|bench|examples|cpp|python|tests|cmake|\.ci)/[\w/.-]*\w\.(?:md|py|cpp|hpp|txt|toml|sh))\b")
 # docs/math.md §4.2, docs/design.md §3 (also "§1-2": the first of a range)
 SECTION = re.compile(r"docs/(math|design)\.md,? §(\d+(?:\.\d+)?)")
-# docs/architecture.md, "Serialization" / docs/robustness.md ("URDF files")
+# a page and a quoted heading of it: docs/<page>.md, "Heading" (or in parentheses)
 QUOTED = re.compile(r"(docs/\w+\.md|bench/README\.md),? \(?\"([^\"]{3,80})\"")
 
 
