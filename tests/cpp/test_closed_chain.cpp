@@ -209,13 +209,20 @@ void errors_are_refused() {
   CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, b, {}}}, {0, 0}), ModelError, "given twice");
   CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, b, {}}}, {0, 4}), ModelError, "out of range [0, 4)");
   CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, a, {}}}, {0, 1}), ModelError, "itself");
-  CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, 99, {}}}, {0, 1}), ModelError, "frame index 99 out of range");
+  const int nframes = static_cast<int>(model.frames.size());
+  CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, nframes, {}}}, {0, 1}), ModelError,
+               "frame index " + std::to_string(nframes) + " out of range");
+  CHECK_THROWS(ClosedChain(model, {LoopConstraint{-1, b, {}}}, {0, 1}), ModelError, "frame index -1 out of range");
+  CHECK(ClosedChain(model, {LoopConstraint{a, 0, {}}}, {0, 1}).constraints() == 2);  // frame 0: the base
   CHECK_THROWS(ClosedChain(model, {}, {0, 1, 2, 3}), ModelError, "at least one loop");
   Matrix3Xd D(3, 2);
   D << 1, 2, 0, 0, 0, 0;
   CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, b, D}}, {0, 1}), ModelError, "linearly dependent");
   CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, b, Matrix3Xd::Identity(3, 4)}}, {0, 1}), ModelError,
                "at most 3 finite directions");
+  Matrix3Xd not_finite = Matrix3d::Identity().leftCols(2);
+  not_finite(2, 1) = NAN;
+  CHECK_THROWS(ClosedChain(model, {LoopConstraint{a, b, not_finite}}, {0, 1}), ModelError, "at most 3 finite directions");
   // two frames at one point of one body never move relative to each other
   Model welded = five_bar();
   welded.add_frame("link3_end", "link3", along_x(0.6));
@@ -292,7 +299,7 @@ const VectorXd& two_five_bars_q_star() {
 // A spatial tree of three serial branches of four bodies from the base (random axes, mixed joint
 // types), closed at q_star by three loops: the tip of branch A at a point of B's tip body (three
 // directions), the tip of branch C at a point fixed in the base (three directions) and a point
-// of B's second body at a point of C's second body along two given, non-orthogonal directions.
+// of A's first body at a point of C's second body along two given, non-orthogonal directions.
 // Twelve joints, eight constraints; the passive coordinates are the best-conditioned columns of
 // K(q_star) (column-pivoted QR), the other four actuated.
 struct SpatialLoops {
@@ -315,15 +322,15 @@ SpatialLoops spatial_loops(unsigned seed) {
   }
   model.add_frame("tip_a", "body3", random_placement(rng));
   model.add_frame("tip_c", "body11", random_placement(rng));
-  model.add_frame("mid_b", "body5", random_placement(rng));
+  model.add_frame("on_a", "body0", random_placement(rng));
   s.q_star = random_vector(rng, 12);
   add_closure(model, s.q_star, "tip_a", "body7", "at_b");
   add_closure(model, s.q_star, "tip_c", "base", "anchor");
-  add_closure(model, s.q_star, "mid_b", "body9", "at_c");
+  add_closure(model, s.q_star, "on_a", "body9", "at_c");
   s.given << 1.0, 0.5, 0.0, 1.0, 0.0, -2.0;  // columns (1, 0, 0) and (0.5, 1, -2)
   s.loops = {LoopConstraint{model.frame_id("tip_a"), model.frame_id("at_b"), {}},
              LoopConstraint{model.frame_id("tip_c"), model.frame_id("anchor"), {}},
-             LoopConstraint{model.frame_id("mid_b"), model.frame_id("at_c"), s.given}};
+             LoopConstraint{model.frame_id("on_a"), model.frame_id("at_c"), s.given}};
   return s;
 }
 
@@ -479,6 +486,7 @@ void check_closed_states(const ClosedChain& chain, const VectorXd& q_star, Rng& 
     CHECK_NEAR(W, W_fd, 1e-8);
     const VectorXd qd_act = random_vector(rng, n_a), tau_a = random_vector(rng, n_a, 5.0);
     const VectorXd x = assemble(chain, d, q_act, qd_act, guess);
+    CHECK(x.size() == 2 * N);
     CHECK_NEAR(VectorXd(x.head(N)), q, 1e-15);
     CHECK_NEAR(VectorXd(x.tail(N)), VectorXd(W_fd * qd_act), 1e-8);
 
@@ -574,6 +582,137 @@ void held_mechanism_balances_gravity() {
   for (int j = 0; j < 2; ++j) tau[chain.actuated()[j]] = tau_a[j];
   tau += jacobian_of_residual(chain, q).transpose() * d.lambda;
   CHECK_NEAR(VectorXd(rnea(chain.model(), data, q, VectorXd::Zero(6), VectorXd::Zero(6))), tau, 1e-9);
+}
+
+// ---- the loops' directions ----
+
+// Given directions made orthonormal in order, signs kept; three given directions accepted
+void given_directions_are_made_orthonormal() {
+  const SpatialLoops s = spatial_loops(17);
+  Matrix3Xd three(3, 3), two(3, 2);
+  three << -2.0, 1.0, 0.0, 0.0, 3.0, 1.0, 0.0, 0.0, -0.5;  // columns (-2, 0, 0), (1, 3, 0), (0, 1, -0.5)
+  two << 0.0, 1.0, -1.0, 1.0, 0.0, 1.0;                     // columns (0, -1, 0), (1, 1, 1)
+  std::vector<LoopConstraint> loops = s.loops;
+  loops[0].directions = three;
+  loops[1].directions = two;
+  loops[2].directions = Matrix3d::Identity();
+  // 3 + 2 + 3 constraints: the eight of before
+  const ClosedChain chain(s.model, loops, spatial_chain(s).actuated());
+  check_directions(chain, {gram_schmidt(three), gram_schmidt(two), Matrix3d::Identity()});
+  CHECK_NEAR(chain.loops()[0].directions, Matrix3d::Identity() * Vector3d(-1.0, 1.0, -1.0).asDiagonal(), 1e-15);
+  CHECK_NEAR(residual_of(chain, s.q_star), VectorXd(VectorXd::Zero(8)), 1e-14);
+}
+
+// Automatic directions: the range of the relative motion over configurations. A five-bar in a
+// plane through the origin with normal n gets two orthonormal directions orthogonal to n, the base
+// axes only where they lie in that plane (a tilt of 1e-5 rad is a tilt); a point on one crank
+// pinned to the base moves on a circle: two directions, though at each configuration only one.
+void automatic_directions_span_the_relative_motion() {
+  for (double tilt : {0.3, 1e-5}) {
+    const Matrix3d R = Eigen::AngleAxisd(tilt, Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
+    const Vector3d n = R.col(2);
+    Model model("base");
+    model.set_gravity(Vector3d(0.0, 0.0, -9.81));
+    const auto placed = [&](double x) { return Placement{R, R * Vector3d(x, 0.0, 0.0)}; };
+    model.add_body("link1", "base", "joint1", JointType::Revolute, Vector3d::UnitZ(), placed(0.0),
+                   planar_link(1.0, 0.2, 0.02));
+    model.add_body("link2", "base", "joint2", JointType::Revolute, Vector3d::UnitZ(), placed(0.3),
+                   planar_link(1.2, 0.25, 0.03));
+    model.add_body("link3", "link1", "joint3", JointType::Revolute, Vector3d::UnitZ(), along_x(0.5),
+                   planar_link(0.8, 0.3, 0.025));
+    model.add_body("link4", "link2", "joint4", JointType::Revolute, Vector3d::UnitZ(), along_x(0.5),
+                   planar_link(0.7, 0.3, 0.02));
+    model.add_frame("link3_tip", "link3", along_x(0.6));
+    model.add_frame("link4_tip", "link4", along_x(0.6));
+    const ClosedChain chain(model, {LoopConstraint{model.frame_id("link3_tip"), model.frame_id("link4_tip"), {}}},
+                            {0, 1});
+    const Matrix3Xd& D = chain.loops()[0].directions;
+    CHECK(D.cols() == 2);
+    CHECK_NEAR(MatrixXd(D.transpose() * D), MatrixXd(MatrixXd::Identity(2, 2)), 1e-14);
+    CHECK_NEAR(VectorXd(D.transpose() * n), VectorXd(VectorXd::Zero(2)), 1e-14);
+  }
+  const Model model = five_bar();
+  Model pinned = model;
+  pinned.add_frame("crank_pin", "link1", along_x(0.5));
+  pinned.add_frame("base_pin", "base", along_x(0.5));
+  const ClosedChain chain(pinned, {LoopConstraint{pinned.frame_id("crank_pin"), pinned.frame_id("base_pin"), {}}},
+                          {1, 2});
+  CHECK_NEAR(chain.loops()[0].directions, MatrixXd(Matrix3d::Identity().leftCols(2)), 0.0);
+}
+
+// ---- a loop in closed form ----
+
+// Two blocks on prismatic joints along x from the base origin, their origins joined: one
+// direction (x), q1 = q2, the mechanism a block of mass m1 + m2. No offsets anywhere: Newton's
+// length scale is 1 m. Off the loop (phi = q1 - q2 = delta, K qd = epsilon) the Baumgarte law
+// qdd1 - qdd2 = -2 alpha epsilon - beta^2 delta holds, with qdd1 = (tau + m1 g + lambda) / m1 and
+// qdd2 = (m2 g - lambda) / m2.
+void two_blocks_in_closed_form() {
+  const double m1 = 2.0, m2 = 3.0, g = 1.5;
+  Model model("base");
+  model.set_gravity(Vector3d(g, 0.0, -9.81));
+  BodyInertia block;
+  block.inertia = 0.01 * Matrix3d::Identity();
+  block.mass = m1;
+  model.add_body("block1", "base", "slide1", JointType::Prismatic, Vector3d::UnitX(), {}, block);
+  block.mass = m2;
+  model.add_body("block2", "base", "slide2", JointType::Prismatic, Vector3d::UnitX(), {}, block);
+  ClosedChainOptions options;
+  options.alpha = 2.0;
+  options.beta = 5.0;
+  const ClosedChain chain(model, {LoopConstraint{model.frame_id("block1"), model.frame_id("block2"), {}}}, {0},
+                          options);
+  CHECK_NEAR(chain.loops()[0].directions, MatrixXd(Vector3d::UnitX()), 0.0);
+  CHECK(chain.length_scale() == 1.0);
+  ClosedChainData d(chain);
+  const VectorXd q = solve_positions(chain, d, VectorXd::Constant(1, 0.7), Eigen::Vector2d(0.0, -0.4));
+  CHECK_NEAR(q, VectorXd(Eigen::Vector2d(0.7, 0.7)), 1e-15);
+  CHECK_NEAR(MatrixXd(velocity_map(chain, d, q)), MatrixXd(Eigen::Vector2d(1.0, 1.0)), 0.0);
+  const VectorXd tau = VectorXd::Constant(1, 4.0);
+  CHECK_NEAR(closed_chain_mass_matrix(chain, d, q.head(1), q)(0, 0), m1 + m2, 1e-15);
+  const double a = tau[0] / (m1 + m2) + g;
+  CHECK_NEAR(closed_chain_forward_dynamics(chain, d, q.head(1), VectorXd::Constant(1, -0.3), tau, q)[0], a, 1e-15);
+  const double delta = 0.01, epsilon = -0.2;
+  const Eigen::Vector2d q_off(0.7 + delta, 0.7), qd_off(0.5 + epsilon, 0.5);
+  const double gamma = -2.0 * options.alpha * epsilon - options.beta * options.beta * delta;
+  const double lambda = (gamma - tau[0] / m1) * m1 * m2 / (m1 + m2);
+  CHECK_NEAR(VectorXd(closed_chain_dynamics(chain, d, q_off, qd_off, tau)),
+             VectorXd(Eigen::Vector2d((tau[0] + m1 * g + lambda) / m1, (m2 * g - lambda) / m2)), 1e-14);
+  CHECK_NEAR(d.lambda[0], lambda, 1e-14);
+}
+
+// The coordinates moving the joints on the base: per joint without a map, per column of T with
+// a non-zero entry in a base joint's row with one
+void base_coordinates_follow_the_map() {
+  CHECK(base_coordinates(five_bar()) == std::vector<int>({0, 1}));
+  CHECK(base_coordinates(two_five_bars().model()) == std::vector<int>({0, 2, 4}));
+  Model mapped("base");
+  const Vector3d z = Vector3d::UnitZ();
+  mapped.add_body("link1", "base", "joint1", JointType::Revolute, z, along_x(0.0), planar_link(1.0, 0.2, 0.02));
+  mapped.add_body("link2", "link1", "joint2", JointType::Revolute, z, along_x(0.5), planar_link(1.0, 0.2, 0.02));
+  mapped.add_body("link3", "base", "joint3", JointType::Revolute, z, along_x(0.3), planar_link(1.0, 0.2, 0.02));
+  MatrixXd T(3, 2);
+  T << 0, 1,  // joint1 = q1
+      1, 0,   // joint2 = q0
+      0, 0.5; // joint3 = q1 / 2
+  mapped.set_coordinate_map(T, VectorXd::Zero(3), {"q0", "q1"}, std::vector<JointLimits>(2));
+  CHECK(base_coordinates(mapped) == std::vector<int>({1}));
+  T(2, 0) = -1.0;  // joint3 = q1 / 2 - q0
+  mapped.set_coordinate_map(T, VectorXd::Zero(3), {"q0", "q1"}, std::vector<JointLimits>(2));
+  CHECK(base_coordinates(mapped) == std::vector<int>({0, 1}));
+}
+
+// 1e-10 rad from the singular configuration of the straight five-bar, K_p is regular: the
+// velocity map exists there, K W = 0
+void near_singular_configuration_is_regular() {
+  const Model model = five_bar();
+  const ClosedChain chain(model, {LoopConstraint{model.frame_id("link3_tip"), model.frame_id("link4_tip"), {}}},
+                          {0, 1});
+  ClosedChainData d(chain);
+  const VectorXd q = (VectorXd(4) << 0.0, 0.0, 0.0, 1e-10).finished();
+  const MatrixXd W = velocity_map(chain, d, q);
+  CHECK(W.allFinite());
+  CHECK_NEAR(MatrixXd(loop_jacobian(chain, d, q) * W), MatrixXd(MatrixXd::Zero(2, 2)), 1e-12);
 }
 
 // ---- the assembly's tolerance and iteration budget ----
@@ -723,5 +862,10 @@ int main() {
   RUN(assembly_meets_its_tolerance_and_budget);
   RUN(loose_tolerance_ends_at_round_off);
   RUN(singular_configurations_fail_clearly);
+  RUN(near_singular_configuration_is_regular);
+  RUN(given_directions_are_made_orthonormal);
+  RUN(automatic_directions_span_the_relative_motion);
+  RUN(two_blocks_in_closed_form);
+  RUN(base_coordinates_follow_the_map);
   return exit_code();
 }

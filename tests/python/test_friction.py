@@ -535,6 +535,44 @@ def test_pushed_exactly_to_the_break_away_level_it_holds():
         np.testing.assert_allclose(r.qdd, qdd, atol=1e-12)
 
 
+def test_stiction_is_symmetric_under_mirroring_and_reordering():
+    """Reversing every joint axis (forces, gravity and velocities negated, the two levels of each
+    joint exchanged) negates qdd and friction exactly; reordering uncoupled joints reorders them.
+    Also at the edge of the stuck test: block 1 pushed 1e-9 past its level beside block 0, whose
+    level of 1e4 sets the scale of the problem."""
+    masses = np.array([1.0, 2.0, 0.5])
+    tau = np.array([0.0, 1.0 + 1e-9, -0.3])
+    levels = (np.array([0.1, 1.0, 0.4]), np.array([1e4, 1.0, 0.2]))
+    cases = [(sliders(3, masses), levels, np.zeros(3), tau)]
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        robot = random_chain(4, 200 + seed)
+        q = rng.uniform(-1, 1, 4)
+        cases.append((robot, (rng.uniform(0.5, 2.0, 4), rng.uniform(0.5, 2.0, 4)), q,
+                      robot.gravity_torque(q) + rng.normal(scale=1.5, size=4)))
+    for robot, (upper, lower), q, push in cases:
+        robot.set_friction(coulomb=upper, coulomb_negative=lower)
+        r = robot.forward_dynamics_stiction(q, np.zeros(len(q)), push)
+        robot.set_friction(coulomb=lower, coulomb_negative=upper)
+        robot.gravity = -robot.gravity
+        m = robot.forward_dynamics_stiction(q, np.zeros(len(q)), -push)
+        robot.gravity = -robot.gravity
+        np.testing.assert_array_equal(m.qdd, -r.qdd)
+        np.testing.assert_array_equal(m.friction, -r.friction)
+        np.testing.assert_array_equal(m.stuck, r.stuck)
+    # reordered blocks
+    order = [1, 2, 0]
+    robot = sliders(3, masses[order])
+    robot.set_friction(coulomb=levels[0][order], coulomb_negative=levels[1][order])
+    p = robot.forward_dynamics_stiction(np.zeros(3), np.zeros(3), tau[order])
+    robot = sliders(3, masses)
+    robot.set_friction(coulomb=levels[0], coulomb_negative=levels[1])
+    r = robot.forward_dynamics_stiction(np.zeros(3), np.zeros(3), tau)
+    for got, expected in zip(p, r):
+        np.testing.assert_array_equal(got, expected[order])
+    # block 1, 1e-9 past its level of 1, is within 1e-12 of the problem's scale; block 2 slides
+    np.testing.assert_array_equal(r.stuck, [True, True, False])
+
 def test_break_away_by_a_hair_beside_a_fast_joint():
     """A block 1e-11 of its level past it breaks away (qdd = 1e-11 m/s^2) while a light block slides
     fast beside it (qdd = 100): a slip is judged on its own acceleration's sign, not on its size."""
