@@ -12,13 +12,15 @@
 namespace {
 
 const char* kUsage =
-    "usage: robodyn_bench [--json] [--reps N] [--pool N] [--seed S] [--chains N1,N2,...] [--panda PANDA.urdf]\n"
+    "usage: robodyn_bench [--json] [--reps N] [--pool N] [--seed S] [--calls N] [--only ALGORITHM]\n"
+    "                     [--chains N1,N2,...] [--panda PANDA.urdf]\n"
     "                     [[--root LINK] [--tip LINK] [--lock J1,J2] [--frame F] NAME=PATH.urdf]...\n"
     "Prints the median ns/call of rnea, gravity_torque, nonlinear_effects, crba, aba, forward_dynamics\n"
     "(CRBA + Cholesky), jacobian, kinetic_energy, rk4_step, rnea_derivatives and forward_dynamics_derivatives\n"
     "for each robot. Robot options apply to the next\n"
     "NAME=PATH only; --panda P is short for --lock panda_finger_joint1,panda_finger_joint2 panda=P.\n"
-    "Without robots, runs random chains of --chains joints (default 2,7,15,30,60).\n";
+    "Without robots, runs random chains of --chains joints (default 2,7,15,30,60).\n"
+    "--only runs one algorithm; --calls N runs each algorithm N times untimed (for instruction counts).\n";
 
 using robodyn::Matrix3d;
 using robodyn::Vector3d;
@@ -72,7 +74,7 @@ std::vector<bench::Result> run(const std::string& robot, const robodyn::Model& m
   robodyn::Data data(model);
   std::vector<bench::Result> out;
   auto measure = [&](const std::string& algorithm, auto&& call) {
-    out.push_back(bench::measure(robot, n, algorithm, p.size(), o.reps, call));
+    if (o.only.empty() || o.only == algorithm) out.push_back(bench::measure(robot, n, algorithm, p.size(), o, call));
   };
   measure("rnea", [&](int k) -> decltype(auto) { return robodyn::rnea(model, data, p.q[k], p.qd[k], p.qdd[k]); });
   measure("gravity_torque", [&](int k) -> decltype(auto) { return robodyn::gravity_torque(model, data, p.q[k]); });

@@ -35,6 +35,8 @@ struct Options {
   int pool = 64;          // precomputed inputs, cycled through
   std::uint64_t seed = 1;
   std::vector<int> chains;  // built-in random chains (robodyn_bench only)
+  long calls = -1;          // >= 0: run each algorithm this many times, untimed (instruction counts)
+  std::string only;         // not empty: this algorithm alone
   std::vector<RobotSpec> robots;
 };
 
@@ -78,6 +80,8 @@ inline Options parse(int argc, char** argv, const char* usage) {
       if (text.empty() || *end != '\0' || text[0] == '-')
         fail("--seed needs a non-negative integer, got '" + text + "'");
     }
+    else if (arg == "--calls") o.calls = positive(value());
+    else if (arg == "--only") o.only = value();
     else if (arg == "--chains") for (const std::string& n : split(value(), ',')) o.chains.push_back(positive(n));
     else if (arg == "--root") next.root = value();
     else if (arg == "--tip") next.tip = value();
@@ -220,12 +224,19 @@ struct Result {
 };
 
 /// Times `call(k)` (which returns the algorithm's result for pool entry k) after summing the
-/// fingerprints of its results over the pool.
+/// fingerprints of its results over the pool. With o.calls >= 0 it runs o.calls calls untimed
+/// instead, so that an instruction counter sees a known number of calls (bench/gate.py).
 template <class Call>
-Result measure(const std::string& robot, int dof, const std::string& algorithm, int pool, int reps, Call&& call) {
+Result measure(const std::string& robot, int dof, const std::string& algorithm, int pool, const Options& o,
+               Call&& call) {
   Result r{robot, dof, algorithm, {}, 0.0};
   for (int k = 0; k < pool; ++k) r.check += fingerprint(call(k));
-  r.timing = time_calls([&](int k) { keep(call(k)); }, pool, reps);
+  if (o.calls < 0) {
+    r.timing = time_calls([&](int k) { keep(call(k)); }, pool, o.reps);
+    return r;
+  }
+  for (long c = 0; c < o.calls; ++c) keep(call(static_cast<int>(c % pool)));
+  r.timing.calls_per_sample = o.calls;
   return r;
 }
 

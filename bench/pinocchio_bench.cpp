@@ -24,7 +24,7 @@
 namespace {
 
 const char* kUsage =
-    "usage: pinocchio_bench [--json] [--reps N] [--pool N] [--seed S]\n"
+    "usage: pinocchio_bench [--json] [--reps N] [--pool N] [--seed S] [--calls N] [--only ALGORITHM]\n"
     "                       [--panda PANDA.urdf] [[--lock J1,J2] [--frame F] NAME=PATH.urdf]...\n"
     "The robodyn_bench measurement through Pinocchio (see robodyn_bench --help).\n";
 
@@ -70,7 +70,7 @@ std::vector<bench::Result> run(const std::string& robot, const Model& model, pin
   VectorXd qdd(n);
   std::vector<bench::Result> out;
   auto measure = [&](const std::string& algorithm, auto&& call) {
-    out.push_back(bench::measure(robot, n, algorithm, p.size(), o.reps, call));
+    if (o.only.empty() || o.only == algorithm) out.push_back(bench::measure(robot, n, algorithm, p.size(), o, call));
   };
   measure("rnea", [&](int k) -> decltype(auto) {
     return pinocchio::rnea(model, data, Ref(p.q[k]), Ref(p.qd[k]), Ref(p.qdd[k]));

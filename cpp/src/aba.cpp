@@ -76,9 +76,9 @@ const VectorXd& aba(const Model& model, Data& data, const ConstVectorRef& q, con
 const VectorXd& forward_dynamics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                                  const ConstVectorRef& tau) {
   detail::check_size(model, tau, "tau");
-  detail::place_joints(model, data, q);
-  detail::crba_of_placed(model, data, q);
-  detail::nonlinear_effects_of_placed(model, data, q, qd);
+  detail::joint_sin_cos(model, data, q);
+  detail::crba_from_sin_cos(model, data, q);
+  detail::nonlinear_effects_from_sin_cos(model, data, q, qd);
   data.qdd = tau - data.nle;
   if (model.has_friction()) data.qdd -= friction_torque(model, data, qd);
   if (model.is_tree()) {

@@ -1,5 +1,5 @@
-// Internal entry points that algorithms share: ABA on leading bodies, the nonlinear effects on
-// bodies already placed, and the tree-sparse factorization of M.
+// Internal entry points that algorithms share: ABA on leading bodies, the stages of forward
+// dynamics, and the tree-sparse factorization of M.
 #pragma once
 
 #include <stdexcept>
@@ -18,14 +18,14 @@ void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const 
                  const ConstVectorRef& tau, int nbodies);
 
 /// forward_dynamics' stages (data.hpp says which fields each writes):
-/// 1. every joint at q: data.sin_q, data.cos_q and data.X_up;
-void place_joints(const Model& model, Data& data, const ConstVectorRef& q);
-/// 2. M(q) + B_m into data.M by CRBA, from the sines and cosines of place_joints;
-void crba_of_placed(const Model& model, Data& data, const ConstVectorRef& q);
-/// 3. the nonlinear effects c + g into data.nle, on the joints of place_joints.
-void nonlinear_effects_of_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd);
-
-
+/// 1. the sines and cosines of the tree's joint coordinates at q: data.sin_q, data.cos_q;
+void joint_sin_cos(const Model& model, Data& data, const ConstVectorRef& q);
+/// 2. M(q) + B_m into data.M by CRBA, from those sines and cosines;
+void crba_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q);
+/// 3. the nonlinear effects c + g into data.nle by Newton-Euler, which places each joint
+///    (data.X_up) from them.
+void nonlinear_effects_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q,
+                                    const ConstVectorRef& qd);
 
 /// M = L^T D L on a tree (model.is_tree()): L unit lower triangular with L_ki != 0 only where i
 /// is an ancestor of k, so no fill-in (RBDA §6.5, LTDL). data.M_ldl holds L^T in its strict upper

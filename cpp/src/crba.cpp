@@ -58,46 +58,54 @@ double component(const Vector6d& F, int k) { return k == 2 ? F[2] : F[5]; }
 // acts by two plane turns and a shift, a general one as a Transform
 class Placement {
  public:
-  Placement(const Data& data, int i)
-      : b_(data.crba_frame[i]), X_(data.X_crba[i]), t_(data.crba_cos[i], data.crba_sin[i]) {}
+  Placement(const Data& data, int i) : data_(data), i_(i) {}
 
   // parent += X^T Y X: Y turned about z, then about x, then moved by r
   void add_congruence(Inertia& parent, const Inertia& Y) const {
-    if (!b_.split) {
-      parent.add_transformed(Y, X_);
+    const detail::CrbaFrame& b = frame();
+    if (!b.split) {
+      parent.add_transformed(Y, data_.X_crba[i_]);
       return;
     }
-    const double c = t_.x(), s = t_.y();
+    const Eigen::Vector2d t = turn();
+    const double c = t.x(), s = t.y();
     const Matrix3d I_z = turned<0, 1, 2>(Y.I, c, s, (c - s) * (c + s), 2.0 * c * s);
-    const Inertia Z{Y.m, to_parent_axes(b_, t_, Y.h),
-                    turned<1, 2, 0>(I_z, b_.c_alpha, -b_.s_alpha, b_.c_2alpha, -b_.s_2alpha)};
-    detail::add_shifted(parent, Z, b_.X_tree.r);
+    const Inertia Z{Y.m, to_parent_axes(b, t, Y.h),
+                    turned<1, 2, 0>(I_z, b.c_alpha, -b.s_alpha, b.c_2alpha, -b.s_2alpha)};
+    detail::add_shifted(parent, Z, b.X_tree.r);
   }
 
   // X^T F: both halves to the parent's axes, then n += r x f
   Vector6d apply_transpose(const Vector6d& F) const {
-    if (!b_.split) return X_.apply_transpose(F);
-    const Vector3d f = to_parent_axes(b_, t_, F.tail<3>());
+    const detail::CrbaFrame& b = frame();
+    if (!b.split) return data_.X_crba[i_].apply_transpose(F);
+    const Eigen::Vector2d t = turn();
+    const Vector3d f = to_parent_axes(b, t, F.tail<3>());
     Vector6d out;
-    out.head<3>() = to_parent_axes(b_, t_, F.head<3>()) + b_.X_tree.r.cross(f);
+    out.head<3>() = to_parent_axes(b, t, F.head<3>()) + b.X_tree.r.cross(f);
     out.tail<3>() = f;
     return out;
   }
 
   // S_p^T X^T F for the parent's joint of axis index k, without the rest of X^T F
   double transposed_component(const Vector6d& F, int k) const {
-    if (!b_.split) return ::robodyn::transposed_component(X_, F, k);
-    const Vector3d f = to_parent_axes(b_, t_, F.tail<3>());
+    const detail::CrbaFrame& b = frame();
+    if (!b.split) return ::robodyn::transposed_component(data_.X_crba[i_], F, k);
+    const Eigen::Vector2d t = turn();
+    const Vector3d f = to_parent_axes(b, t, F.tail<3>());
     if (k == 5) return f.z();
-    const double n_y = t_.y() * F[0] + t_.x() * F[1];  // y of R_z(t) n
-    const Vector3d& r = b_.X_tree.r;
-    return -b_.s_alpha * n_y + b_.c_alpha * F[2] + r.x() * f.y() - r.y() * f.x();
+    const double n_y = t.y() * F[0] + t.x() * F[1];  // y of R_z(t) n
+    const Vector3d& r = b.X_tree.r;
+    return -b.s_alpha * n_y + b.c_alpha * F[2] + r.x() * f.y() - r.y() * f.x();
   }
 
  private:
-  const detail::CrbaFrame& b_;
-  const Transform& X_;
-  const Eigen::Vector2d t_;
+  const detail::CrbaFrame& frame() const { return data_.crba_frame[i_]; }
+  // (cos, sin) of the turn q_i + theta_i of a split placement
+  Eigen::Vector2d turn() const { return {data_.crba_cos[i_], data_.crba_sin[i_]}; }
+
+  const Data& data_;
+  const int i_;
 };
 
 // CRBA's frames at q from the joints' sines and cosines (data.sin_q, data.cos_q): the placement
@@ -175,26 +183,19 @@ void mass_matrix(const Model& model, Data& data, const double* q_tree) {
 }  // namespace
 
 const MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q) {
-  detail::check_size(model, q, "q");
-  const double* q_tree = detail::to_tree(model, data, q, nullptr, nullptr).q;
-  detail::sin_cos(q_tree, data.sin_q.data(), data.cos_q.data(), model.nbodies());
-  mass_matrix(model, data, q_tree);
+  detail::joint_sin_cos(model, data, q);
+  detail::crba_from_sin_cos(model, data, q);
   return data.M;
 }
 
 namespace detail {
 
-void place_joints(const Model& model, Data& data, const ConstVectorRef& q) {
+void joint_sin_cos(const Model& model, Data& data, const ConstVectorRef& q) {
   check_size(model, q, "q");
-  const double* q_tree = to_tree(model, data, q, nullptr, nullptr).q;
-  sin_cos(q_tree, data.sin_q.data(), data.cos_q.data(), model.nbodies());
-  for (int i = 0; i < model.nbodies(); ++i)
-    data.X_up[i] = model.joint_type[i] == JointType::Prismatic
-                       ? slid_along_z(model.X_tree[i], q_tree[i])
-                       : turned_about_z(model.X_tree[i], data.cos_q[i], data.sin_q[i]);
+  sin_cos(to_tree(model, data, q, nullptr, nullptr).q, data.sin_q.data(), data.cos_q.data(), model.nbodies());
 }
 
-void crba_of_placed(const Model& model, Data& data, const ConstVectorRef& q) {
+void crba_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q) {
   mass_matrix(model, data, to_tree(model, data, q, nullptr, nullptr).q);
 }
 

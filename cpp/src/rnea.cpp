@@ -7,22 +7,17 @@
 namespace robodyn {
 namespace {
 
-// Where Newton-Euler takes the joint transforms: placed by its own forward pass, or already in
-// data.X_up (detail::place_joints)
-struct PlaceJoints {
-  const Transform& operator()(const Model& model, Data& data, int i, double q) const {
-    return data.X_up[i] = detail::joint_transform(model, i, q);
-  }
-};
-struct JointsPlaced {
-  const Transform& operator()(const Model&, const Data& data, int i, double) const { return data.X_up[i]; }
-};
+// ^i X_parent(i) at the tree coordinate q_i, a revolute joint's from data.sin_q and data.cos_q
+Transform joint_at(const Model& model, const Data& data, int i, double q_i) {
+  const Transform& X_tree = model.X_tree[i];
+  return model.joint_type[i] == JointType::Prismatic ? detail::slid_along_z(X_tree, q_i)
+                                                     : detail::turned_about_z(X_tree, data.cos_q[i], data.sin_q[i]);
+}
 
-// Newton-Euler passes over the tree writing joint forces into `tau` (RBDA Table 5.1). A null
-// qd or qdd stands for zero; `with_gravity` gives the base the acceleration -g.
-template <typename Placement>
-void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bool with_gravity, VectorXd& tau,
-                  Placement place) {
+// Newton-Euler passes over the tree writing joint forces into `tau` (RBDA Table 5.1), each joint
+// placed at s.q from its sine and cosine (detail::joint_sin_cos). A null qd or qdd stands for
+// zero; `with_gravity` gives the base the acceleration -g.
+void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bool with_gravity, VectorXd& tau) {
   const Vector6d a0 = with_gravity ? detail::base_acceleration(model) : Vector6d::Zero();
   const double* qd = s.qd;
   const double* qdd = s.qdd;
@@ -30,7 +25,7 @@ void newton_euler(const Model& model, Data& data, const detail::TreeState& s, bo
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]);
-    const Transform& X = place(model, data, i, s.q[i]);
+    const Transform& X = data.X_up[i] = joint_at(model, data, i, s.q[i]);
     Vector6d& v = data.v[i];
     Vector6d& a = data.a[i];
     if (p < 0) {
@@ -84,17 +79,24 @@ void tree_gravity(const Model& model, Data& data, const double* q, VectorXd& g) 
   }
 }
 
-// T^T tau_tree(q, qd, qdd) into `out` (N): the rigid-body terms in the coordinates q
-template <typename Placement = PlaceJoints>
-void rigid_forces(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
-                  bool with_gravity, VectorXd& out, Placement place = {}) {
+// T^T tau_tree(q, qd, qdd) into `out` (N): the rigid-body terms in the coordinates q, from the
+// joints' sines and cosines at q
+void forces_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
+                      bool with_gravity, VectorXd& out) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
   if (!model.has_coordinate_map()) {
-    newton_euler(model, data, s, with_gravity, out, place);
+    newton_euler(model, data, s, with_gravity, out);
     return;
   }
-  newton_euler(model, data, s, with_gravity, data.tau_tree, place);
+  newton_euler(model, data, s, with_gravity, data.tau_tree);
   out.noalias() = model.T.transpose() * data.tau_tree;
+}
+
+// The same with the sines and cosines taken first
+void rigid_forces(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
+                  bool with_gravity, VectorXd& out) {
+  detail::joint_sin_cos(model, data, q);
+  forces_from_sin_cos(model, data, q, qd, qdd, with_gravity, out);
 }
 
 }  // namespace
@@ -139,9 +141,10 @@ const VectorXd& nonlinear_effects(const Model& model, Data& data, const ConstVec
 
 namespace detail {
 
-void nonlinear_effects_of_placed(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
+void nonlinear_effects_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q,
+                                    const ConstVectorRef& qd) {
   check_size(model, qd, "qd");
-  rigid_forces(model, data, q, qd.data(), nullptr, true, data.nle, JointsPlaced{});
+  forces_from_sin_cos(model, data, q, qd.data(), nullptr, true, data.nle);
 }
 
 }  // namespace detail

@@ -51,10 +51,11 @@ bool checks_model_fingerprint();
 /// afterwards needs a new Data (debug builds check it, detail::fingerprint).
 ///
 /// forward_dynamics runs in stages, each writing its fields:
-///   1. place_joints: sin_q, cos_q and X_up (every joint at q);
-///   2. CRBA on those joints: X_crba, crba_cos, crba_sin (CRBA's frames at q), Ic, M (and M_tree,
-///      MT behind a coordinate map);
-///   3. the nonlinear effects on the same joints: v, a, f, nle (and tau_tree);
+///   1. the joints' sines and cosines at q: sin_q, cos_q (and q_tree behind a coordinate map);
+///   2. CRBA from them: X_crba, crba_cos, crba_sin (CRBA's frames at q), Ic, M (and M_tree, MT
+///      behind a coordinate map);
+///   3. the nonlinear effects by Newton-Euler from the same sines and cosines: X_up (every joint
+///      at q), v, a, f, nle (and tau_tree);
 ///   4. friction, then the factor and solve: tau_f, M_ldl (a tree) or llt, qdd.
 struct Data {
   explicit Data(const Model& model);
