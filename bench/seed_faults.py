@@ -7,14 +7,19 @@ constant scaled (1e-9 -> 1e-6 and 1e-12, 0.5 -> 0.4), an integer constant moved 
 index [i] moved to [i + 1] or [i - 1]. Comments, string literals, preprocessor lines and
 `throw` statements (their messages) are left alone.
 
-The work happens in a copy of the working tree (the files git tracks or would track, copied with
-their times so that the copy's build stays incremental), never in the checkout itself. The copy
-is built with CMake and Ninja in its own build folder: the C++ library and the chosen C++ test
-executables, which link it dynamically, so a mutant costs one compile of the file and one link
-of the library. The chosen Python tests run against the installed robodyn package with the
-copy's library preloaded (LD_PRELOAD): the bindings resolve librobodyn.so.0 to the mutant, and
-the Python sources are the installed ones (a mutant of the C++ core needs nothing else). The
-tests themselves are the copy's, so tests not yet committed are the ones measured.
+The work happens in a copy of the working tree (the committed files, with the working tree's
+files under the --overlay folders, by default tests/, laid over them: the tests being measured,
+on a library as committed), never in the checkout itself; files keep their times, so the copy's
+build stays incremental. The copy is built with CMake and Ninja in its own build folder: the C++
+library, the chosen C++ test executables and, for Python tests, the bindings, all linked to the
+library dynamically, so a mutant costs one compile of the file and one link of the library. The
+Python tests run in the copy: its python/ folder leads sys.path (the editable install's import
+hook dropped), with the copy's _core, which maps the copy's librobodyn.so.0 (checked before the
+first mutant).
+
+--checked builds without NDEBUG and with _GLIBCXX_ASSERTIONS (in a build folder of its own):
+Eigen's and the standard library's bounds checks abort on an index moved out of range, which a
+release build may read past silently.
 
 A mutant is killed when a test fails, crashes or times out; it survives when every chosen test
 passes; mutants that do not compile are counted apart. The unmutated copy must pass every chosen
@@ -27,6 +32,7 @@ test first. Example (bench/README.md, "Fault seeding"):
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import io
 import json
 import os
@@ -155,21 +161,29 @@ def write_if_changed(path: Path, content: bytes) -> None:
     path.write_bytes(content)
 
 
-def snapshot(root: Path, target: Path, overlay: list[str]) -> None:
-    """The committed tree (HEAD) into `target`, with the working tree's files under the `overlay`
-    folders laid over it: the tests being measured, on a library that builds as committed."""
-    archive = subprocess.run(["git", "archive", "--format=tar", "HEAD"], cwd=root, check=True,
+def snapshot(root: Path, target: Path, revision: str, overlay: list[str]) -> None:
+    """The committed tree (`revision`) into `target`, with the working tree's files under the
+    `overlay` folders laid over it: the tests being measured, on a library that builds as committed.
+    Files of an earlier snapshot that are in neither go (the bindings built into the copy stay)."""
+    written = set()
+    archive = subprocess.run(["git", "archive", "--format=tar", revision], cwd=root, check=True,
                              capture_output=True).stdout
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
         for member in tar:
             if member.isfile():
                 write_if_changed(target / member.name, tar.extractfile(member).read())
+                written.add(member.name)
     if overlay:
         listed = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z", "--", *overlay], cwd=root,
                                 check=True, capture_output=True).stdout.decode().split("\0")
         for name in filter(None, listed):
             if (root / name).is_file():
                 write_if_changed(target / name, (root / name).read_bytes())
+                written.add(name)
+    for path in [p for p in target.rglob("*") if p.is_file()]:
+        name = path.relative_to(target).as_posix()
+        if name not in written and not fnmatch.fnmatch(name, "python/robodyn/_core*.so"):
+            path.unlink()
 
 
 def cmeel_prefix() -> Path:
@@ -192,8 +206,8 @@ class Build:
     """The copy's CMake build: the library, the chosen C++ tests and, for Python tests, robodyn._core
     (linked to the library dynamically, placed in the copy's python/robodyn)."""
 
-    def __init__(self, source: Path, build: Path, cpp_tests: list[str], python: bool, jobs: str):
-        self.source, self.dir, self.python, self.jobs = source, build, python, jobs
+    def __init__(self, source: Path, build: Path, cpp_tests: list[str], python: bool, jobs: str, checked: bool):
+        self.source, self.dir, self.python, self.jobs, self.checked = source, build, python, jobs, checked
         self.targets = ["robodyn"] + [f"test_{name}" for name in cpp_tests] + (["_core"] if python else [])
 
     def configure(self) -> None:
@@ -204,6 +218,9 @@ class Build:
                       f"-DCMAKE_PREFIX_PATH={cmeel_prefix()}", f"-DROBODYN_BUILD_PYTHON={'ON' if self.python else 'OFF'}",
                       f"-DPython_EXECUTABLE={sys.executable}", f"-Dpybind11_DIR={pybind11.get_cmake_dir()}",
                       "-DROBODYN_BUILD_TESTS=ON", "-DROBODYN_BUILD_BENCH=OFF",
+                      # bounds checks of Eigen (eigen_assert) and of the standard library, or none
+                      f"-DCMAKE_CXX_FLAGS_RELEASE={'-O2' if self.checked else '-O3 -DNDEBUG'}",
+                      f"-DCMAKE_CXX_FLAGS={'-D_GLIBCXX_ASSERTIONS' if self.checked else ''}",
                       # the tests and _core link the library dynamically: a mutant relinks the library only
                       "-DCMAKE_LINK_DEPENDS_NO_SHARED=ON"], self.source, timeout=600)
         if result.returncode:
@@ -287,25 +304,30 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--lines", default="", help="only mutants on these lines: 10-40,52")
     p.add_argument("--kinds", default="", help="only these kinds, comma-separated substrings: swap,constant")
     p.add_argument("--list", action="store_true", help="list the chosen mutants and stop")
+    p.add_argument("--revision", default="HEAD",
+                   help="the commit the copy is made of (default HEAD; an older one measures its tests)")
     p.add_argument("--overlay", nargs="*", default=["tests"],
-                   help="folders whose working-tree files replace HEAD's in the copy (default: tests)")
+                   help="folders whose working-tree files replace the revision's in the copy (default: tests;\n"
+                        "none: the revision's own tests)")
     p.add_argument("--workdir", type=Path, default=Path("/tmp/robodyn-faults"),
                    help="the copy (src/) and its build (build/) live here, kept between runs")
     p.add_argument("--jobs", default="2", help="parallel compile jobs")
+    p.add_argument("--checked", action="store_true",
+                   help="build with bounds checks (no NDEBUG, _GLIBCXX_ASSERTIONS), in <workdir>/build-checked")
     p.add_argument("--timeout", type=float, default=300.0, help="seconds per test run before it counts as killed")
     p.add_argument("--json", type=Path, help="write every mutant's outcome here")
     p.add_argument("--quiet", action="store_true", help="no line per mutant, only the summary")
     return p.parse_args(argv)
 
 
-def committed(path: str) -> str:
-    """The file as HEAD holds it: the version the copy builds."""
-    return subprocess.run(["git", "show", f"HEAD:{path}"], cwd=ROOT, check=True, capture_output=True,
+def committed(path: str, revision: str) -> str:
+    """The file as `revision` holds it: the version the copy builds."""
+    return subprocess.run(["git", "show", f"{revision}:{path}"], cwd=ROOT, check=True, capture_output=True,
                           text=True).stdout
 
 
 def campaign(args: argparse.Namespace) -> dict:
-    original = committed(args.file)
+    original = committed(args.file, args.revision)
     chosen = selected(mutants(original), args)
     if args.list:
         for m in chosen:
@@ -315,8 +337,9 @@ def campaign(args: argparse.Namespace) -> dict:
     if ROOT.resolve() in [workdir, *workdir.parents]:
         raise SystemExit(f"--workdir {workdir} lies inside the checkout: choose a folder outside it")
     copy, cpp_tests = workdir / "src", [t for t in args.cpp_tests.split(",") if t]
-    snapshot(ROOT, copy, args.overlay)
-    build = Build(copy, workdir / "build", cpp_tests, bool(args.pytest), args.jobs)
+    snapshot(ROOT, copy, args.revision, args.overlay)
+    build = Build(copy, workdir / ("build-checked" if args.checked else "build"), cpp_tests, bool(args.pytest),
+                  args.jobs, args.checked)
     build.configure()
     target = copy / args.file
     if target.read_text() != original:

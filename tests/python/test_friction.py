@@ -573,6 +573,28 @@ def test_stiction_is_symmetric_under_mirroring_and_reordering():
     # block 1, 1e-9 past its level of 1, is within 1e-12 of the problem's scale; block 2 slides
     np.testing.assert_array_equal(r.stuck, [True, True, False])
 
+def test_joint_pushed_furthest_past_its_level_is_held_by_its_neighbours():
+    """Three prismatic joints in series along skew axes, joint 0 pushed six times past its break-away
+    level, further than any other: once joints 1 and 2 break away they drag it back and it stays
+    stuck (the active set sticks a released joint again). Beside them a light free block accelerates at
+    1e10: a joint's slip against its direction is judged on the scale of the accelerations (1e-12
+    of it), not on their absolute size."""
+    robot = rd.Robot(gravity=(0.0, 0.0, 0.0))
+    parent = "base"
+    for i, (axis, mass) in enumerate(zip([(3, 2, -3), (-2, -1, 1), (-1, -2, -1)], [3.0, 2.0, 3.0])):
+        robot.add_body(f"slide{i}", parent=parent, joint="prismatic", axis=axis, mass=mass)
+        parent = f"slide{i}"
+    robot.add_body("fast", joint="prismatic", axis=(1, 0, 0), mass=1e-9)
+    levels, tau = np.array([0.5, 1.0, 2.0, 0.0]), np.array([-3.0, 4.0, -1.5, 10.0])
+    robot.set_friction(coulomb=levels)
+    assert np.argmax(np.abs(tau[:3]) / levels[:3]) == 0 and abs(tau[0]) == 6 * levels[0]
+    r = robot.forward_dynamics_stiction(np.zeros(4), np.zeros(4), tau)
+    np.testing.assert_array_equal(r.stuck, [True, False, False, False])
+    qdd, friction, _ = stiction_by_least_squares(robot, np.zeros(4), np.zeros(4), tau, 1e-4)
+    np.testing.assert_allclose(r.qdd, qdd, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(r.friction, friction, rtol=1e-12, atol=1e-12)
+    assert qdd[3] == pytest.approx(1e10, rel=1e-15) and abs(friction[0]) < levels[0]
+
 def test_break_away_by_a_hair_beside_a_fast_joint():
     """A block 1e-11 of its level past it breaks away (qdd = 1e-11 m/s^2) while a light block slides
     fast beside it (qdd = 100): a slip is judged on its own acceleration's sign, not on its size."""
