@@ -86,8 +86,8 @@ void tree_gravity(const Model& model, Data& data, const double* q, VectorXd& g) 
 
 // T^T tau_tree(q, qd, qdd) into `out` (N): the rigid-body terms in the coordinates q, from the
 // joints' sines and cosines at q
-void forces_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q, const double* qd, const double* qdd,
-                      bool with_gravity, VectorXd& out) {
+void forces_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q, const double* qd,
+                         const double* qdd, bool with_gravity, VectorXd& out) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
   if (!model.has_coordinate_map()) {
     newton_euler(model, data, s, with_gravity, out);
