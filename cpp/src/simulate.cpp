@@ -125,7 +125,9 @@ SimulationResult integrate(const ClosedLoop<System>& integrated, const ClosedLoo
       if (!stepper.advance(integrated.data, t, x, times[reached], integrated.controller)) break;
       if (!x.allFinite()) throw std::domain_error("the state is not finite");
       result.x.row(reached) = x.transpose();
-      result.u.row(reached) = recorded.controller.torque(t, x).transpose();
+      const VectorXd& u = recorded.controller.torque(t, x);
+      detail::check_size("the controller's torque", u.size(), N);  // the first output may take no step
+      result.u.row(reached) = u.transpose();
       result.energy[reached] = recorded.system.energy(recorded.data, x);
       if (options.progress) options.progress(reached + 1, T);
     }
