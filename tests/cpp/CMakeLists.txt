@@ -8,7 +8,7 @@ if(NOT TARGET robodyn::robodyn)
 endif()
 enable_testing()
 
-foreach(name allocation closed_forms identities builders errors elastic_allocation coriolis simulation task_space derivatives closed_chain threads urdf_export serialization)
+foreach(name allocation closed_forms identities builders errors elastic_allocation coriolis simulation task_space derivatives closed_chain threads urdf_export serialization lie_group)
   add_executable(test_${name} test_${name}.cpp)
   target_compile_features(test_${name} PRIVATE cxx_std_17)
   target_compile_options(test_${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
