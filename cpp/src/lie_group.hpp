@@ -33,7 +33,8 @@ struct PlacementTpl {
 // ---- coefficients of the exponential maps ----
 
 /// The squared angle below which a coefficient comes from its Taylor series: to the x^8 term
-/// the series is below round-off there, and the closed forms lose at most 1e-13 above it.
+/// the series is below round-off there, and the closed forms (1 - ...) / t^2 lose at most
+/// 12 eps / 1e-2, 3e-13 relative, above it.
 inline constexpr double kSeriesBelow = 1e-2;
 
 /// x2 where the closed form is taken, else 1: the closed forms stay finite at 0.
