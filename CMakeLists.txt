@@ -54,6 +54,7 @@ add_library(robodyn SHARED
   cpp/src/trig.cpp
   cpp/src/tree_coordinates.cpp
   cpp/src/model.cpp
+  cpp/src/configuration.cpp
   cpp/src/data.cpp
   cpp/src/crba_frames.cpp
   cpp/src/kinematics.cpp

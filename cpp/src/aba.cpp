@@ -25,12 +25,14 @@ void articulated_body(const Model& model, DataTpl<S>& data, const Eigen::Ref<con
   // inertias and bias forces, all in base coordinates
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    detail::place_body(model, data, i, q[data.idx_q[i]]);
+    detail::place_body(model, data, i, q.data());
     const Vector6<S>& s = data.s0[i] = detail::joint_axis_in_base(model, data, i);
     const Vector6<S> vJ = s * qd[data.idx_v[i]];
     Vector6<S>& v = data.v[i];
     v = p < 0 ? vJ : Vector6<S>(data.v[p] + vJ);
     data.c_bias[i] = cross_motion(v, vJ);
+    if (detail::ends_multi_dof(model, i))
+      data.c_bias[i] += detail::motion_in_base(data, i, detail::multi_dof_bias(model, i, qd.data(), qd.data()));
     const InertiaTpl<S> Y = model.I[i].transformed_by_transpose(TransformTpl<S>{data.oR[i].transpose(), data.op[i]});
     data.IA[i] = Y.matrix();
     data.pA[i] = cross_force(v, Y * v);
@@ -91,7 +93,7 @@ namespace {
 const VectorXd& articulated_dynamics(const Model& model, Data& data, const ConstVectorRef& q,
                                      const ConstVectorRef& qd, const ConstVectorRef& tau,
                                      const ExternalForces* fext) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::check_size(model, tau, "tau");
   if (!model.is_tree())

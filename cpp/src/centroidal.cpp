@@ -40,7 +40,7 @@ template <typename S>
 ROBODYN_KERNEL void tree_centroidal_map(const Model& model, DataTpl<S>& data, const S* q, Matrix6X<S>& A) {
   const int n = model.nbodies();
   // forward pass: body frames, S_i and the body inertias in base coordinates
-  for (int i = 0; i < n; ++i) detail::base_frame(model, data, i, detail::joint_transform_at(model, data, i, q[data.idx_q[i]]));
+  for (int i = 0; i < n; ++i) detail::base_frame(model, data, i, detail::joint_transform_at(model, data, i, q));
   const InertiaTpl<S> total = body_inertias(model, data);
   data.com = total.h / total.m;
   // backward pass: each subtree's composite inertia Ic_j is complete when j is reached
@@ -89,7 +89,7 @@ const Matrix3Xd& com_jacobian(const Model& model, Data& data, const ConstVectorR
 }
 
 const Matrix6Xd& centroidal_momentum_matrix(const Model& model, Data& data, const ConstVectorRef& q) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   robot_mass(model);
   detail::joint_sin_cos(model, data, q);
   const double* q_tree = model.has_coordinate_map() ? data.q_tree.data() : q.data();
@@ -111,7 +111,7 @@ const Vector6d& centroidal_momentum(const Model& model, Data& data, const ConstV
 
 const Vector6d& centroidal_momentum_bias(const Model& model, Data& data, const ConstVectorRef& q,
                                          const ConstVectorRef& qd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   robot_mass(model);
   // Adot_G qd = Adot_G,tree qd_tree

@@ -201,7 +201,7 @@ const VectorXd& loop_residual(const ClosedChain& chain, ClosedChainData& d, cons
 
 const MatrixXd& loop_jacobian(const ClosedChain& chain, ClosedChainData& d, const ConstVectorRef& q) {
   const Model& model = chain.model();
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   int row = 0;
   for (const LoopConstraint& loop : chain.loops()) {
     const int k = static_cast<int>(loop.directions.cols());

@@ -43,10 +43,11 @@ void tree_coriolis_matrix(const Model& model, DataTpl<S>& data, const detail::Tr
   // forward pass in base coordinates: S_i, v_i, dS_i/dt = v_i x S_i, I_i and B_i
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    detail::base_frame(model, data, i, detail::joint_transform(model, i, s.q[data.idx_q[i]]));
+    detail::base_frame(model, data, i, detail::joint_transform(model, data, i, s.q));
     const Vector6<S>& S_i = data.s0[i];
     data.v[i] = (p < 0 ? Vector6<S>::Zero() : data.v[p]) + S_i * s.qd[data.idx_v[i]];
     data.sdot0[i] = cross_motion(data.v[i], S_i);
+    if (detail::ends_multi_dof(model, i)) detail::multi_dof_axis_rates(model, data, i);
     data.Ic0[i] =
         model.I[i].transformed_by_transpose(TransformTpl<S>{data.oR[i].transpose(), data.op[i]}).matrix();
     data.Bc0[i] = body_coriolis(data.v[i], data.Ic0[i]);
@@ -79,7 +80,7 @@ void tree_coriolis_times(const Model& model, DataTpl<S>& data, const detail::Tre
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]), iv = data.idx_v[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, i, s.q[data.idx_q[i]]);
+    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
     Vector6<S> &v = data.v[i], &v_r = data.v_r[i], &a_r = data.a[i];
     v = p < 0 ? Vector6<S>::Zero() : X.apply(data.v[p]);
     v_r = p < 0 ? Vector6<S>::Zero() : X.apply(data.v_r[p]);
@@ -88,6 +89,7 @@ void tree_coriolis_times(const Model& model, DataTpl<S>& data, const detail::Tre
     Vector6<S> vJ_r = Vector6<S>::Zero();
     vJ_r[k] = s.qdd[iv];
     a_r += cross_motion(v, vJ_r);
+    if (detail::ends_multi_dof(model, i)) a_r += detail::multi_dof_bias(model, i, s.qd, s.qdd);
     v_r += vJ_r;
     data.f[i] = model.I[i] * a_r + body_coriolis_times(v, model.I[i], v_r);
   }
@@ -102,7 +104,7 @@ void tree_coriolis_times(const Model& model, DataTpl<S>& data, const detail::Tre
 }  // namespace
 
 const MatrixXd& coriolis_matrix(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   const detail::TreeState s = detail::to_tree(model, data, q, qd.data(), nullptr);
   if (!model.has_coordinate_map()) {
@@ -118,7 +120,7 @@ const MatrixXd& coriolis_matrix(const Model& model, Data& data, const ConstVecto
 
 const VectorXd& coriolis_matrix_times(const Model& model, Data& data, const ConstVectorRef& q,
                                       const ConstVectorRef& qd, const ConstVectorRef& qd_r) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qd_r, "qd_r");
   const detail::TreeState s = detail::to_tree(model, data, q, qd.data(), qd_r.data());

@@ -123,6 +123,19 @@ class Placement {
   const int i_;
 };
 
+// A multi-dof joint's first sub-body placed at q, between CRBA's frames: its parent's is turned
+// about z by b.parent_turn, its own is not
+template <typename S>
+TransformTpl<S> multi_dof_placement(const Model& model, const DataTpl<S>& data, int i, const S* q) {
+  const detail::CrbaFrame& b = data.crba_frame[i];
+  if (model.configuration[i] == JointConfiguration::Rigid)
+    return TransformTpl<S>{b.X_tree.E.template cast<S>(), b.X_tree.r.template cast<S>()};
+  const TransformTpl<S> X = detail::multi_dof_transform(model, i, q + data.idx_q[i]);
+  Matrix3d R_p;
+  R_p << b.parent_turn.x(), -b.parent_turn.y(), 0.0, b.parent_turn.y(), b.parent_turn.x(), 0.0, 0.0, 0.0, 1.0;
+  return TransformTpl<S>{X.E * R_p, R_p.transpose() * X.r};
+}
+
 // CRBA's frames at q from the joints' sines and cosines (data.sin_q, data.cos_q): the placement
 // of each general body, the turn by q_i + theta_i of each split one (by the angle sum)
 template <typename S>
@@ -130,6 +143,11 @@ void place_crba_frames(const Model& model, DataTpl<S>& data, const S* q) {
   for (int i = 0; i < model.nbodies(); ++i) {
     const detail::CrbaFrame& b = data.crba_frame[i];
     const int iq = data.idx_q[i];
+    data.Ic[i] = b.I;
+    if (model.configuration[i] != JointConfiguration::Scalar) {
+      data.X_crba[i] = multi_dof_placement(model, data, i, q);
+      continue;
+    }
     const S c = data.cos_q[iq], s = data.sin_q[iq];
     if (model.joint_type[i] == JointType::Prismatic) {
       data.X_crba[i] = detail::slid_along_z(b.X_tree, q[iq]);
@@ -139,7 +157,6 @@ void place_crba_frames(const Model& model, DataTpl<S>& data, const S* q) {
     } else {
       data.X_crba[i] = detail::turned_about_z(b.X_tree, c, s);
     }
-    data.Ic[i] = b.I;
   }
 }
 
@@ -207,8 +224,9 @@ const MatrixXd& crba(const Model& model, Data& data, const ConstVectorRef& q) {
 namespace detail {
 
 void joint_sin_cos(const Model& model, Data& data, const ConstVectorRef& q) {
-  check_size(model, q, "q");
-  sin_cos(to_tree(model, data, q, nullptr, nullptr).q, data.sin_q.data(), data.cos_q.data(), model.nbodies());
+  check_configuration(model, q);
+  sin_cos(to_tree(model, data, q, nullptr, nullptr).q, data.sin_q.data(), data.cos_q.data(),
+          static_cast<int>(data.sin_q.size()));
 }
 
 void crba_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q) {

@@ -44,6 +44,8 @@ std::vector<CrbaFrame> crba_frames(const Model& model) {
     const double norm = std::hypot(E(2, 0), E(2, 1));
     if (norm > 0.0) turn[p] = Eigen::Vector2d(E(2, 1), -E(2, 0)) / norm;
   }
+  // a multi-dof joint's first sub-body keeps its axes: its placement at q is a general one
+  for (int first : model.multi_dof_first) turn[first] = Eigen::Vector2d(1.0, 0.0);
   std::vector<CrbaFrame> frames(n);
   for (int c = 0; c < n; ++c) {
     const int p = model.parent[c];
@@ -53,7 +55,9 @@ std::vector<CrbaFrame> crba_frames(const Model& model) {
     b.X_tree = Transform{R_c.transpose() * E0, R_p.transpose() * model.X_tree[c].r};
     b.I = model.I[c].transformed_by_transpose(Transform{R_c, Vector3d::Zero()});
     if (p >= 0) b.parent_axis = model.joint_type[p] == JointType::Revolute ? 2 : 5;
-    b.split = model.joint_type[c] == JointType::Revolute && (p < 0 ? E0(2, 0) == 0.0 : first_child[p] == c);
+    if (p >= 0) b.parent_turn = turn[p];
+    b.split = model.joint_type[c] == JointType::Revolute && model.configuration[c] == JointConfiguration::Scalar &&
+              (p < 0 ? E0(2, 0) == 0.0 : first_child[p] == c);
     if (!b.split) continue;
     const double a = std::atan2(E0(1, 0), E0(0, 0)), alpha = std::atan2(E0(2, 1), E0(2, 2));
     const double theta = std::atan2(turn[c].y(), turn[c].x()) - a;
@@ -74,6 +78,7 @@ std::uint64_t fingerprint(const Model& model) {
   const std::size_t n = model.parent.size();
   hash(h, model.parent.data(), n);
   hash(h, model.joint_type.data(), n);
+  hash(h, model.configuration.data(), n);
   for (std::size_t i = 0; i < n; ++i) {
     hash(h, model.X_tree[i].E.data(), 9);
     hash(h, model.X_tree[i].r.data(), 3);

@@ -14,11 +14,12 @@ DataTpl<Scalar>::DataTpl(const Model& model) {
   idx_q.assign(n, 0);
   idx_v.assign(n, 0);
   for (int i = 1; i < n; ++i) {
-    idx_q[i] = idx_q[i - 1] + detail::joint_nq(model.joint_type[i - 1]);
-    idx_v[i] = idx_v[i - 1] + detail::joint_nv(model.joint_type[i - 1]);
+    idx_q[i] = idx_q[i - 1] + detail::joint_nq(model.configuration[i - 1]);
+    idx_v[i] = i;
   }
-  sin_q = VectorX<Scalar>::Zero(n);
-  cos_q = VectorX<Scalar>::Ones(n);
+  const int nq_tree = n + static_cast<int>(model.multi_dof_first.size());
+  sin_q = VectorX<Scalar>::Zero(nq_tree);
+  cos_q = VectorX<Scalar>::Ones(nq_tree);
   X_up.resize(n);
   oR.assign(n, Matrix3<Scalar>::Identity());
   op.assign(n, Vector3<Scalar>::Zero());

@@ -38,7 +38,9 @@ Matrix6<S> body_variation(const Vector6<S>& v, const InertiaTpl<S>& I) {
 // of j, whose forces vary by S_j x* f + I da_j + B dv_j, so with the subtree sums Ic_i, Bc_i, F_i:
 //   dtau_i/dq_j = (Ic_i S_i) . da_j + (Bc_i^T S_i) . dv_j    for j on the path from i to the base,
 //   dtau_j/dq_i = S_j . (Ic_i da_i + Bc_i dv_i + S_i x* F_i)  for j strictly before i,
-// and for qd_j the same with da_j -> 2 dv_j, dv_j -> S_j (and no S_i x* F_i). The bodies have the
+// and for qd_j the same with da_j -> dS_j/dt + dv_j, dv_j -> S_j (and no S_i x* F_i), dS_j/dt = v_j x
+// S_j. The sub-bodies of a multi-dof joint are one joint: p is the joint's parent, v_j the velocity
+// of its last body, and S_j turns with S_i (no S_i x* F_i between them; docs/math.md §1.6). The bodies have the
 // spatial inertias `inertia` (internal frames: model.I, or the unit parameters of the regressor's
 // derivatives). O(N * depth).
 template <typename S>
@@ -49,22 +51,28 @@ void tree_derivatives(const Model& model, DataTpl<S>& data, const detail::TreeSt
   const Vector6<S> a0 = with_gravity ? detail::base_acceleration<S>(model) : Vector6<S>::Zero();
   // forward pass: S_i, v_i, a_i, dv_i, da_i, body inertias I_i, forces f_i and B_i
   for (int i = 0; i < n; ++i) {
-    const int p = model.parent[i];
-    const int iq = data.idx_q[i], iv = data.idx_v[i];
-    detail::base_frame(model, data, i, detail::joint_transform(model, i, s.q[iq]));
+    const int p = model.parent[i], jp = model.configuration[i] == JointConfiguration::Scalar
+                                           ? p : model.parent[detail::joint_first_body(model, i)];
+    const int iv = data.idx_v[i];
+    detail::base_frame(model, data, i, detail::joint_transform(model, data, i, s.q));
     const Vector6<S>& S_i = data.s0[i];
-    const Vector6<S> v_p = p < 0 ? Vector6<S>::Zero() : data.v[p];
-    const Vector6<S> a_p = p < 0 ? a0 : data.a[p];
+    const Vector6<S> v_jp = jp < 0 ? Vector6<S>::Zero() : data.v[jp];
+    const Vector6<S> a_jp = jp < 0 ? a0 : data.a[jp];
     Vector6<S> &v = data.v[i], &a = data.a[i], &dv = data.dv_dq[i];
-    dv = cross_motion(v_p, S_i);
-    data.da_dq[i] = cross_motion(a_p, S_i) + cross_motion(v_p, dv);
-    v = v_p;
-    a = a_p;
+    dv = cross_motion(v_jp, S_i);
+    data.da_dq[i] = cross_motion(a_jp, S_i) + cross_motion(v_jp, dv);
+    data.sdot0[i] = dv;  // dS_i/dt = v_i x S_i = v_p x S_i
+    v = p < 0 ? Vector6<S>::Zero() : data.v[p];
+    a = p < 0 ? a0 : data.a[p];
     if (moving) {
       v += S_i * s.qd[iv];
-      a += dv * s.qd[iv];  // dS_i/dt qd_i, dS_i/dt = v_i x S_i = v_p x S_i
+      a += dv * s.qd[iv];
     }
     if (s.qdd) a += S_i * s.qdd[iv];
+    if (moving && detail::ends_multi_dof(model, i)) {
+      detail::multi_dof_axis_rates(model, data, i);
+      a = detail::multi_dof_acceleration(model, data, i, a_jp, s.qd, s.qdd);
+    }
     const InertiaTpl<S>& I = data.Ic[i] = inertia[i].transformed_by_transpose(TransformTpl<S>{data.oR[i].transpose(), data.op[i]});
     data.f[i] = I * a;
     if (moving) {
@@ -86,17 +94,19 @@ void tree_derivatives(const Model& model, DataTpl<S>& data, const detail::TreeSt
     if (moving) dF.noalias() += data.Bc0[i] * data.dv_dq[i];
     Vector6<S> dFd;
     if (dqd) {
-      dFd = Ic * (2.0 * data.dv_dq[i]);
+      dFd = Ic * Vector6<S>(data.sdot0[i] + data.dv_dq[i]);
       dFd.noalias() += data.Bc0[i] * S_i;
     }
     dq(iv, iv) = IS.dot(data.da_dq[i]) + BS.dot(data.dv_dq[i]);
-    if (dqd) (*dqd)(iv, iv) = 2.0 * IS.dot(data.dv_dq[i]) + BS.dot(S_i);
+    if (dqd) (*dqd)(iv, iv) = IS.dot(data.sdot0[i] + data.dv_dq[i]) + BS.dot(S_i);
+    const int first = detail::joint_first_body(model, i);  // j >= first: S_j turns with S_i
+    const Vector6<S> turned = first < i ? Vector6<S>(dF - cross_force(S_i, data.f[i])) : Vector6<S>::Zero();
     for (int j = p; j >= 0; j = model.parent[j]) {
       const int jv = data.idx_v[j];
       dq(iv, jv) = IS.dot(data.da_dq[j]) + BS.dot(data.dv_dq[j]);
-      dq(jv, iv) = data.s0[j].dot(dF);
+      dq(jv, iv) = data.s0[j].dot(j >= first ? turned : dF);
       if (!dqd) continue;
-      (*dqd)(iv, jv) = 2.0 * IS.dot(data.dv_dq[j]) + BS.dot(data.s0[j]);
+      (*dqd)(iv, jv) = IS.dot(data.sdot0[j] + data.dv_dq[j]) + BS.dot(data.s0[j]);
       (*dqd)(jv, iv) = data.s0[j].dot(dFd);
     }
     if (p < 0) continue;
@@ -137,7 +147,7 @@ void detail::rigid_derivatives(const Model& model, Data& data, const ConstVector
 
 InverseDynamicsDerivatives rnea_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
                                             const ConstVectorRef& qd, const ConstVectorRef& qdd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
   detail::rigid_derivatives(model, data, q, qd.data(), qdd.data(), true, model.I, data.dtau_dq, &data.dtau_dqd);
@@ -147,14 +157,14 @@ InverseDynamicsDerivatives rnea_derivatives(const Model& model, Data& data, cons
 }
 
 const MatrixXd& gravity_jacobian(const Model& model, Data& data, const ConstVectorRef& q) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::rigid_derivatives(model, data, q, nullptr, nullptr, true, model.I, data.dg_dq, nullptr);
   return data.dg_dq;
 }
 
 InverseDynamicsDerivatives coriolis_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
                                                 const ConstVectorRef& qd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::rigid_derivatives(model, data, q, qd.data(), nullptr, false, model.I, data.dc_dq, &data.dc_dqd);
   return {data.dc_dq, data.dc_dqd};

@@ -18,7 +18,7 @@ ROBODYN_KERNEL S tree_kinetic_energy(const Model& model, DataTpl<S>& data, const
   S T = S(0);
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, i, s.q[data.idx_q[i]]);
+    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
     Vector6<S>& v = data.v[i];
     v = p < 0 ? Vector6<S>::Zero() : X.apply(data.v[p]);
     v[detail::axis_index(model.joint_type[i])] += s.qd[data.idx_v[i]];
@@ -30,7 +30,7 @@ ROBODYN_KERNEL S tree_kinetic_energy(const Model& model, DataTpl<S>& data, const
 }  // namespace
 
 double kinetic_energy(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   double T = tree_kinetic_energy(model, data, detail::to_tree(model, data, q, qd.data(), nullptr));
   // the rotors' spin: 1/2 qd^T B_m qd

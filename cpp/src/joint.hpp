@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "robodyn/configuration.hpp"
 #include "robodyn/data.hpp"
 #include "scalar.hpp"
 #include "tree_coordinates.hpp"
@@ -52,7 +53,7 @@ inline TransformTpl<S> slid_along_z(const Transform& T, const S& q) {
 }
 
 /// ^i X_parent(i) at joint position qi: the tree placement followed by the joint motion
-/// about (or along) the local z axis.
+/// about (or along) the local z axis (a 1-dof joint's body).
 template <typename S>
 inline TransformTpl<S> joint_transform(const Model& model, int i, const S& qi) {
   if (model.joint_type[i] == JointType::Revolute) {
@@ -63,14 +64,93 @@ inline TransformTpl<S> joint_transform(const Model& model, int i, const S& qi) {
   return slid_along_z(model.X_tree[i], qi);
 }
 
-/// ^i X_parent(i) at the tree coordinate q_i, a revolute joint's from the sine and cosine that
+/// The child frame's axes R and origin p in the joint frame from a multi-dof joint's
+/// configuration q_j (docs/math.md §1.6): [p; quaternion (x, y, z, w)], a quaternion, or
+/// [x, y, cos, sin]; the quaternion and (cos, sin) are used normalized.
+template <typename S>
+inline void joint_placement(JointConfiguration c, const S* q_j, Matrix3<S>& R, Vector3<S>& p) {
+  using std::sqrt;
+  if (c == JointConfiguration::Planar) {
+    const S n = sqrt(q_j[2] * q_j[2] + q_j[3] * q_j[3]), cos_t = q_j[2] / n, sin_t = q_j[3] / n;
+    R << cos_t, -sin_t, S(0), sin_t, cos_t, S(0), S(0), S(0), S(1);
+    p << q_j[0], q_j[1], S(0);
+    return;
+  }
+  const S* quat = c == JointConfiguration::FreeFlyer ? q_j + 3 : q_j;
+  R = Eigen::Quaternion<S>(quat[3], quat[0], quat[1], quat[2]).normalized().toRotationMatrix();
+  if (c == JointConfiguration::FreeFlyer)
+    p << q_j[0], q_j[1], q_j[2];
+  else
+    p.setZero();
+}
+
+/// ^i X_parent(i) of a multi-dof joint's first sub-body i at the configuration q_j: the joint frame
+/// (X_tree), the child placed in it, then the sub-body's axes, the child's turned (y, z, x)
+template <typename S>
+inline TransformTpl<S> multi_dof_transform(const Model& model, int i, const S* q_j) {
+  Matrix3<S> R;
+  Vector3<S> p;
+  joint_placement(model.configuration[i], q_j, R, p);
+  const Transform& J = model.X_tree[i];
+  const Matrix3<S> E = R.transpose() * J.E;  // parent coordinates to child coordinates
+  TransformTpl<S> X;
+  X.E.row(0) = E.row(1);
+  X.E.row(1) = E.row(2);
+  X.E.row(2) = E.row(0);
+  X.r = J.r + J.E.transpose() * p;
+  return X;
+}
+
+/// ^i X_parent(i) at the tree configuration q (all of it): by the body's coordinate, by its joint's
+/// configuration (a multi-dof joint's first sub-body), or fixed (the later sub-bodies).
+template <typename S>
+inline TransformTpl<S> joint_transform(const Model& model, const DataTpl<S>& data, int i, const S* q) {
+  const JointConfiguration c = model.configuration[i];
+  if (c == JointConfiguration::Scalar) return joint_transform(model, i, q[data.idx_q[i]]);
+  if (c == JointConfiguration::Rigid) return TransformTpl<S>{model.X_tree[i].E.template cast<S>(),
+                                                             model.X_tree[i].r.template cast<S>()};
+  return multi_dof_transform(model, i, q + data.idx_q[i]);
+}
+
+/// ^i X_parent(i) at the tree configuration q, a revolute joint's from the sine and cosine that
 /// joint_sin_cos left in data.sin_q and data.cos_q.
 template <typename S>
-inline TransformTpl<S> joint_transform_at(const Model& model, const DataTpl<S>& data, int i, const S& q_i) {
+inline TransformTpl<S> joint_transform_at(const Model& model, const DataTpl<S>& data, int i, const S* q) {
   const int iq = data.idx_q[i];
-  return model.joint_type[i] == JointType::Prismatic ? slid_along_z(model.X_tree[i], q_i)
+  if (model.configuration[i] != JointConfiguration::Scalar) return joint_transform(model, data, i, q);
+  return model.joint_type[i] == JointType::Prismatic ? slid_along_z(model.X_tree[i], q[iq])
                                                       : turned_about_z(model.X_tree[i], data.cos_q[iq], data.sin_q[iq]);
 }
+
+/// The velocity-product term a multi-dof joint adds at its last body `last` beyond that of its
+/// sub-bodies' chain, sum over sub-bodies k < j of (S_j qd_j) x (S_k w_k) in the last body's internal
+/// frame (docs/math.md §1.6): with w = qd, each sub-body's S_k qd_k then moves with the whole joint
+/// velocity, as one joint's does.
+template <typename S>
+inline Vector6<S> multi_dof_bias(const Model& model, int last, const S* qd, const S* w) {
+  Vector6<S> before = Vector6<S>::Zero(), c = Vector6<S>::Zero();
+  for (int k = model.joint_first[last]; k <= last; ++k) {
+    const Vector6<S> S_k = model.joint_motion[k].template cast<S>();
+    c += cross_motion(Vector6<S>(S_k * qd[k]), before);
+    before += S_k * w[k];
+  }
+  return c;
+}
+
+/// A motion in body i's internal frame in base coordinates (body i placed).
+template <typename S>
+inline Vector6<S> motion_in_base(const DataTpl<S>& data, int i, const Vector6<S>& m) {
+  Vector6<S> out;
+  out.template head<3>() = data.oR[i] * m.template head<3>();
+  out.template tail<3>() = data.oR[i] * m.template tail<3>() + data.op[i].cross(Vector3<S>(out.template head<3>()));
+  return out;
+}
+
+/// Whether body i is the last sub-body of a multi-dof joint.
+inline bool ends_multi_dof(const Model& model, int i) { return model.joint_first[i] != i; }
+
+/// The parent of the joint that moves body i: the body before a multi-dof joint's first sub-body.
+inline int joint_parent(const Model& model, int i) { return model.parent[model.joint_first[i]]; }
 
 /// Body i's axes oR[i] and origin op[i] in base coordinates from X = ^i X_parent(i), its
 /// parent placed before it.
@@ -86,11 +166,11 @@ inline void place_in_base(const Model& model, DataTpl<S>& data, int i, const Tra
   }
 }
 
-/// Places body i at joint position qi (its parent placed before it): X_up[i] and the body's
+/// Places body i at the tree configuration q (its parent placed before it): X_up[i] and the body's
 /// axes oR[i] and origin op[i] in base coordinates.
 template <typename S>
-inline void place_body(const Model& model, DataTpl<S>& data, int i, const S& qi) {
-  place_in_base(model, data, i, data.X_up[i] = joint_transform(model, i, qi));
+inline void place_body(const Model& model, DataTpl<S>& data, int i, const S* q) {
+  place_in_base(model, data, i, data.X_up[i] = joint_transform(model, data, i, q));
 }
 
 /// Joint i's motion subspace S_i in base coordinates (body i placed): [z; op x z] for a
@@ -112,6 +192,19 @@ inline Vector6<S> base_acceleration(const Model& model) {
   Vector6<S> a0;
   a0 << S(0), S(0), S(0), -model.gravity;
   return a0;
+}
+
+/// Throws std::invalid_argument when the model has multi-dof joints, which `what` does not handle.
+inline void refuse_multi_dof(const Model& model, const char* what) {
+  if (model.has_multi_dof_joints())
+    throw std::invalid_argument(std::string(what) + " is for models whose joints have one coordinate each; this one has " +
+                                "the multi-dof joint '" + model.multi_dof_names[0] + "'");
+}
+
+/// The first sub-body of the joint that moves body i (i for a 1-dof joint).
+inline int joint_first_body(const Model& model, int i) {
+  while (model.configuration[i] == JointConfiguration::Rigid) --i;
+  return i;
 }
 
 /// Throws std::invalid_argument unless `x` has the model's number of coordinates.

@@ -10,7 +10,7 @@ namespace {
 // every body's internal frame in the base at the tree's q, from the base outwards
 template <typename S>
 ROBODYN_KERNEL void place_bodies(const Model& model, DataTpl<S>& data, const S* q) {
-  for (int i = 0; i < model.nbodies(); ++i) detail::place_body(model, data, i, q[data.idx_q[i]]);
+  for (int i = 0; i < model.nbodies(); ++i) detail::place_body(model, data, i, q);
 }
 
 // the origin of `frame` in the base, its body placed: op + oR (U.p + U.R p_frame), U the body's user frame
@@ -60,7 +60,7 @@ inline void express_in(Reference reference, const Matrix3<S>& R, const Vector3<S
 }  // namespace
 
 void forward_kinematics(const Model& model, Data& data, const ConstVectorRef& q) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   place_bodies(model, data, detail::to_tree(model, data, q, nullptr, nullptr).q);
 }
 

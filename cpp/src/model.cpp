@@ -115,25 +115,90 @@ Placement Model::internal_placement_(int frame) const {
   return f.body < 0 ? f.placement : compose(user_frame[f.body], f.placement);
 }
 
-int Model::add_body(const std::string& name, const std::string& parent_name, const std::string& joint_name,
-                    JointType type, const Vector3d& axis, const Placement& joint_placement,
-                    const BodyInertia& inertia, const JointLimits& lim, const Placement& body_placement,
-                    InertiaCheck check) {
+namespace {
+
+// A multi-dof joint's sub-bodies, one per velocity coordinate in Pinocchio's order: the suffix of
+// its names, whether it slides, and the child-frame axis it moves along or about
+struct SubBody {
+  const char* suffix;
+  JointType type;
+  int axis;
+};
+const SubBody kFreeFlyer[] = {{"tx", JointType::Prismatic, 0}, {"ty", JointType::Prismatic, 1},
+                              {"tz", JointType::Prismatic, 2}, {"rx", JointType::Revolute, 0},
+                              {"ry", JointType::Revolute, 1},  {"rz", JointType::Revolute, 2}};
+const SubBody kSpherical[] = {{"rx", JointType::Revolute, 0}, {"ry", JointType::Revolute, 1},
+                              {"rz", JointType::Revolute, 2}};
+const SubBody kPlanar[] = {{"tx", JointType::Prismatic, 0}, {"ty", JointType::Prismatic, 1},
+                           {"rz", JointType::Revolute, 2}};
+
+// The internal axes of a sub-body along child-frame axis k, in the child frame: z along e_k,
+// (x, y, z) a cyclic turn of the child's axes, so that the last sub-body (k = 2) has the child's
+Matrix3d sub_body_axes(int k) {
+  Matrix3d R;
+  R << Vector3d::Unit((k + 1) % 3), Vector3d::Unit((k + 2) % 3), Vector3d::Unit(k);
+  return R;
+}
+
+JointConfiguration configuration_of(JointType type) {
+  switch (type) {
+    case JointType::FreeFlyer: return JointConfiguration::FreeFlyer;
+    case JointType::Spherical: return JointConfiguration::Spherical;
+    case JointType::Planar: return JointConfiguration::Planar;
+    default: return JointConfiguration::Scalar;
+  }
+}
+
+bool is_multi_dof(JointType type) { return configuration_of(type) != JointConfiguration::Scalar; }
+
+}  // namespace
+
+void Model::check_new_body_(const std::string& name, const std::string& joint_name, const JointLimits& lim) const {
   if (has_coordinate_map() || has_motors() || has_friction())
     throw ModelError("body '" + name + "': add every body before the coordinate map, motors and friction");
   if (name.empty() || has_frame(name)) throw ModelError("body name '" + name + "' is empty or already used");
   for (const std::string& j : joint_names)
     if (j == joint_name) throw ModelError("joint name '" + joint_name + "' is already used");
-  const int f = frame_id(parent_name);
-  validate_placement("joint '" + joint_name + "' origin", joint_placement);
-  validate_placement("body '" + name + "' placement", body_placement);
-  check_inertia(name, inertia, check);
-  require_finite("joint '" + joint_name + "' axis", axis);
-  if (axis.norm() < 1e-12) throw ModelError("joint '" + joint_name + "' axis is zero");
   if (std::isnan(lim.lower) || std::isnan(lim.upper) || lim.lower > lim.upper)
     throw ModelError("joint '" + joint_name + "' limits: lower " + fmt(lim.lower) + " > upper " + fmt(lim.upper));
   if (!(lim.velocity >= 0.0) || !(lim.effort >= 0.0))
     throw ModelError("joint '" + joint_name + "' velocity and effort limits must be non-negative");
+}
+
+void Model::push_body_(const std::string& name, int parent_body, const std::string& joint_name, JointType type,
+                       JointConfiguration config, const Transform& X, const Inertia& inertia, const Placement& U,
+                       const Vector3d& axis, const JointLimits& lim, int first) {
+  parent.push_back(parent_body);
+  joint_type.push_back(type);
+  configuration.push_back(config);
+  joint_first.push_back(first);
+  joint_motion.push_back(Vector6d::Zero());
+  X_tree.push_back(X);
+  I.push_back(inertia);
+  user_frame.push_back(U);
+  body_names.push_back(name);
+  joint_names.push_back(joint_name);
+  joint_axis.push_back(axis);
+  limits.push_back(lim);
+  coordinate_names.push_back(joint_name);
+  coordinate_limits.push_back(lim);
+  frames.push_back(Frame{name, nbodies() - 1, Placement{}});
+  end_effector = static_cast<int>(frames.size()) - 1;
+}
+
+int Model::add_body(const std::string& name, const std::string& parent_name, const std::string& joint_name,
+                    JointType type, const Vector3d& axis, const Placement& joint_placement,
+                    const BodyInertia& inertia, const JointLimits& lim, const Placement& body_placement,
+                    InertiaCheck check) {
+  check_new_body_(name, joint_name, lim);
+  const int f = frame_id(parent_name);
+  validate_placement("joint '" + joint_name + "' origin", joint_placement);
+  validate_placement("body '" + name + "' placement", body_placement);
+  check_inertia(name, inertia, check);
+  if (is_multi_dof(type)) return add_multi_dof_body_(name, f, joint_name, type, joint_placement, inertia, lim,
+                                                     body_placement);
+  require_finite("joint '" + joint_name + "' axis", axis);
+  if (axis.norm() < 1e-12) throw ModelError("joint '" + joint_name + "' axis is zero");
 
   // internal frame: the joint frame turned so that its z axis is the joint axis
   const Vector3d a = axis.normalized();
@@ -150,21 +215,45 @@ int Model::add_body(const std::string& name, const std::string& parent_name, con
   const Inertia body_inertia = Inertia::from_com(inertia.mass, c, Ic);
   require_finite_inertia(name, body_inertia);
 
-  parent.push_back(frames[f].body);
-  joint_type.push_back(type);
-  X_tree.push_back(X);
-  I.push_back(body_inertia);
-  user_frame.push_back(U);
-  body_names.push_back(name);
-  joint_names.push_back(joint_name);
-  joint_axis.push_back(a);
-  limits.push_back(lim);
-  coordinate_names.push_back(joint_name);
-  coordinate_limits.push_back(lim);
-  const int body = nbodies() - 1;
-  frames.push_back(Frame{name, body, Placement{}});
-  end_effector = static_cast<int>(frames.size()) - 1;
+  const int body = nbodies();
+  push_body_(name, frames[f].body, joint_name, type, JointConfiguration::Scalar, X, body_inertia, U, a, lim, body);
+  joint_motion.back()[type == JointType::Revolute ? 2 : 5] = 1.0;
   return body;
+}
+
+int Model::add_multi_dof_body_(const std::string& name, int f, const std::string& joint_name, JointType type,
+                               const Placement& joint_placement, const BodyInertia& inertia, const JointLimits& lim,
+                               const Placement& body_placement) {
+  const SubBody* subs = type == JointType::FreeFlyer ? kFreeFlyer : type == JointType::Spherical ? kSpherical : kPlanar;
+  const int m = type == JointType::FreeFlyer ? 6 : 3;
+  for (int k = 0; k < m; ++k)
+    if (k + 1 < m && has_frame(name + "_" + subs[k].suffix))
+      throw ModelError("body name '" + name + "_" + subs[k].suffix + "' of joint '" + joint_name + "' is already used");
+  const Vector3d c = body_placement.R * inertia.com + body_placement.p;
+  const Inertia body_inertia =
+      Inertia::from_com(inertia.mass, c, body_placement.R * inertia.inertia * body_placement.R.transpose());
+  require_finite_inertia(name, body_inertia);
+
+  // the first sub-body: X_tree places the joint frame (the configuration places the child in it);
+  // each later one is turned from its predecessor's axes to its own; the last has the child's axes
+  const Placement J = compose(internal_placement_(f), joint_placement);
+  const int first = nbodies();
+  const JointLimits free;  // a multi-dof joint's coordinates are unbounded
+  for (int k = 0; k < m; ++k) {
+    const bool last = k + 1 == m;
+    const Transform X = k == 0 ? Transform{J.R.transpose(), J.p}
+                               : Transform{sub_body_axes(subs[k].axis).transpose() * sub_body_axes(subs[k - 1].axis),
+                                           Vector3d::Zero()};
+    push_body_(last ? name : name + "_" + subs[k].suffix, k == 0 ? frames[f].body : nbodies() - 1,
+               joint_name + "_" + subs[k].suffix, subs[k].type,
+               k == 0 ? configuration_of(type) : JointConfiguration::Rigid, X, last ? body_inertia : Inertia{},
+               last ? body_placement : Placement{}, Vector3d::Unit(subs[k].axis), k == 0 ? lim : free,
+               last ? first : nbodies());
+    joint_motion.back()[subs[k].type == JointType::Revolute ? subs[k].axis : 3 + subs[k].axis] = 1.0;
+  }
+  multi_dof_first.push_back(first);
+  multi_dof_names.push_back(joint_name);
+  return nbodies() - 1;
 }
 
 bool Model::is_tree() const {
@@ -173,6 +262,8 @@ bool Model::is_tree() const {
 
 void Model::set_coordinate_map(const MatrixXd& T_, const VectorXd& q0_, const std::vector<std::string>& names,
                                const std::vector<JointLimits>& lims) {
+  if (has_multi_dof_joints())
+    throw ModelError("coordinate map: not available on a model with multi-dof joints (joint '" + multi_dof_names[0] + "')");
   const Eigen::Index n = T_.cols();
   if (T_.rows() != tree_dof() || q0_.size() != tree_dof())
     throw ModelError("coordinate map: T must have " + std::to_string(tree_dof()) + " rows and q0 as many entries, got " +

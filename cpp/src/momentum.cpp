@@ -17,7 +17,7 @@ void tree_kinetic_gradient(const Model& model, Data& data, const detail::TreeSta
   // forward pass: velocities and momenta h_i = I_i v_i, in body coordinates
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, i, s.q[i]);
+    const Transform& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
     Vector6d& v = data.v[i];
     v = p < 0 ? Vector6d::Zero() : X.apply(data.v[p]);
     v[detail::axis_index(model.joint_type[i])] += s.qd[i];
@@ -37,8 +37,9 @@ void tree_kinetic_gradient(const Model& model, Data& data, const detail::TreeSta
 
 const VectorXd& kinetic_energy_gradient(const Model& model, Data& data, const ConstVectorRef& q,
                                         const ConstVectorRef& qd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
+  detail::refuse_multi_dof(model, "kinetic_energy_gradient");
   const detail::TreeState s = detail::to_tree(model, data, q, qd.data(), nullptr);
   if (!model.has_coordinate_map()) {
     tree_kinetic_gradient(model, data, s, data.dT_dq);

@@ -73,13 +73,14 @@ void tree_regressor(const Model& model, DataTpl<S>& data, const detail::TreeStat
     // forward pass: v_i and a_i as in RNEA, and the body frames in the base
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]), iv = data.idx_v[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, i, s.q[data.idx_q[i]]);
+    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
     data.v[i] = p < 0 ? Vector6<S>::Zero() : X.apply(data.v[p]);
     data.a[i] = X.apply(p < 0 ? a0 : data.a[p]);
     Vector6<S> vJ = Vector6<S>::Zero();
     vJ[k] = s.qd[iv];
     data.a[i] += cross_motion(data.v[i], vJ);
     data.v[i] += vJ;
+    if (detail::ends_multi_dof(model, i)) data.a[i] += detail::multi_dof_bias(model, i, s.qd, s.qd);
     data.a[i][k] += s.qdd[iv];
     detail::base_frame(model, data, i, X);
   }
@@ -100,7 +101,7 @@ void tree_regressor(const Model& model, DataTpl<S>& data, const detail::TreeStat
 
 const MatrixXd& regressor(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                           const ConstVectorRef& qdd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
   const detail::TreeState s = detail::to_tree(model, data, q, qd.data(), qdd.data());
@@ -291,7 +292,7 @@ void body_columns_dqdd(const Model& model, Data& data, const ConstVectorRef& q) 
 RegressorDerivatives regressor_derivatives(const Model& model, Data& data, const ConstVectorRef& q,
                                            const ConstVectorRef& qd, const ConstVectorRef& qdd,
                                            const RegressorColumns& columns) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
   const int n = model.nbodies(), N = model.dof(), P = parameter_count(model, columns);

@@ -36,12 +36,13 @@ inline void newton_euler(const Model& model, DataTpl<S>& data, const detail::Tre
   const Vector6<S> a0 = with_gravity ? detail::base_acceleration<S>(model) : Vector6<S>::Zero();
   const S* qd = s.qd;
   const S* qdd = s.qdd;
+  const bool multi_dof = qd && model.has_multi_dof_joints();
   // forward pass: velocities, accelerations, body forces
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]);
     const int iv = data.idx_v[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform_at(model, data, i, s.q[data.idx_q[i]]);
+    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform_at(model, data, i, s.q);
     Vector6<S>& v = data.v[i];
     Vector6<S>& a = data.a[i];
     if (p < 0) {
@@ -55,6 +56,7 @@ inline void newton_euler(const Model& model, DataTpl<S>& data, const detail::Tre
       a += detail::cross_joint(v, k, qd[iv]);  // v_parent x vJ, since vJ x vJ = 0
       v[k] += qd[iv];
     }
+    if (multi_dof && detail::ends_multi_dof(model, i)) a += detail::multi_dof_bias(model, i, qd, qd);
     if (qdd) a[k] += qdd[iv];
     const Inertia& I = model.I[i];
     data.f[i] = I * a;
@@ -78,7 +80,7 @@ void tree_gravity(const Model& model, DataTpl<S>& data, const S* q, VectorX<S>& 
   // forward pass: the base's -g in each body's axes; each subtree starts with its own body
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, i, q[data.idx_q[i]]);
+    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, q);
     data.a[i].template head<3>().setZero();
     const Vector3<S> a_p = p < 0 ? Vector3<S>(-model.gravity) : Vector3<S>(data.a[p].template tail<3>());
     data.a[i].template tail<3>() = X.E * a_p;
@@ -121,7 +123,7 @@ void rigid_forces(const Model& model, Data& data, const ConstVectorRef& q, const
 // rnea with the wrenches fext (null: none)
 const VectorXd& inverse_dynamics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                                  const ConstVectorRef& qdd, const ExternalForces* fext) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::check_size(model, qdd, "qdd");
   rigid_forces(model, data, q, qd.data(), qdd.data(), true, fext, data.tau);
@@ -144,7 +146,7 @@ const VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, co
 }
 
 const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVectorRef& q) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   const detail::TreeState s = detail::to_tree(model, data, q, nullptr, nullptr);
   if (!model.has_coordinate_map()) {
     tree_gravity(model, data, s.q, data.g);
@@ -156,7 +158,7 @@ const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVector
 }
 
 const VectorXd& coriolis(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   rigid_forces(model, data, q, qd.data(), nullptr, false, nullptr, data.c);
   return data.c;
@@ -164,7 +166,7 @@ const VectorXd& coriolis(const Model& model, Data& data, const ConstVectorRef& q
 
 const VectorXd& nonlinear_effects(const Model& model, Data& data, const ConstVectorRef& q,
                                   const ConstVectorRef& qd) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   rigid_forces(model, data, q, qd.data(), nullptr, true, nullptr, data.nle);
   return data.nle;

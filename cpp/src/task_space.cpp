@@ -9,7 +9,7 @@ namespace {
 // The tree state of (q, qd), checked.
 detail::TreeState tree_state(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                              int frame) {
-  detail::check_size(model, q, "q");
+  detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
   detail::check_frame(model, frame);
   return detail::to_tree(model, data, q, qd.data(), nullptr);

@@ -20,14 +20,14 @@ void def_matrix_function(py::module_& m, const char* name, MatrixAlgorithm2 f, c
       [f](const Model& model, Data& data, const Array& q, const Array& qd) {
         check_workspace(model, data);
         const Index N = model.dof();
-        return to_array(f(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N)));
+        return to_array(f(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N)));
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, doc);
   m.def(
       (std::string(name) + "_batch").c_str(),
       [f](const Model& model, const Array& q, const Array& qd) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows());
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows());
         py::array_t<double> out = new_array({Q.rows(), N, N});
         double* S = out.mutable_data();
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
@@ -64,7 +64,7 @@ void def_regressor(py::module_& m) {
          const RegressorColumns& columns) {
         check_workspace(model, data);
         const Index N = model.dof();
-        return to_array(regressor(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N),
+        return to_array(regressor(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N),
                                   vector_arg(qdd, "qdd", N), columns));
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, "qdd"_a, py::arg_v("columns", RegressorColumns{}, "RegressorColumns()"), doc);
@@ -72,7 +72,7 @@ void def_regressor(py::module_& m) {
       "regressor_batch",
       [](const Model& model, const Array& q, const Array& qd, const Array& qdd, const RegressorColumns& columns) {
         const Index N = model.dof(), P = parameter_count(model, columns);
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows()),
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows()),
                       QDD = batch_arg(qdd, "qdd", N, Q.rows());
         py::array_t<double> out = new_array({Q.rows(), N, P});
         double* Y = out.mutable_data();
@@ -102,7 +102,7 @@ void def_regressor_derivatives(py::module_& m) {
         check_workspace(model, data);
         const Index N = model.dof(), P = parameter_count(model, columns);
         const RegressorDerivatives d = regressor_derivatives(
-            model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N), vector_arg(qdd, "qdd", N), columns);
+            model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N), vector_arg(qdd, "qdd", N), columns);
         py::array_t<double> arrays[3] = {new_array({N, P, N}), new_array({N, P, N}), new_array({N, P, N})};
         double* out[3] = {arrays[0].mutable_data(), arrays[1].mutable_data(), arrays[2].mutable_data()};
         store(d, out, 0, N, P);
@@ -113,7 +113,7 @@ void def_regressor_derivatives(py::module_& m) {
       "regressor_derivatives_batch",
       [store](const Model& model, const Array& q, const Array& qd, const Array& qdd, const RegressorColumns& columns) {
         const Index N = model.dof(), P = parameter_count(model, columns);
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows()),
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows()),
                       QDD = batch_arg(qdd, "qdd", N, Q.rows());
         const Index T = Q.rows();
         py::array_t<double> arrays[3] = {new_array({T, N, P, N}), new_array({T, N, P, N}), new_array({T, N, P, N})};

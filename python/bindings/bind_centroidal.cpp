@@ -39,13 +39,13 @@ void def_of_q(py::module_& m, const char* name, OfQ<Result> f, const char* doc) 
       name,
       [f](const Model& model, Data& data, const Array& q) {
         check_workspace(model, data);
-        return to_array(f(model, data, vector_arg(q, "q", model.dof())), Result::ColsAtCompileTime == 1);
+        return to_array(f(model, data, vector_arg(q, "q", model.nq())), Result::ColsAtCompileTime == 1);
       },
       "model"_a, "data"_a, "q"_a, doc);
   m.def(
       (std::string(name) + "_batch").c_str(),
       [f](const Model& model, const Array& q) {
-        const Samples Q = batch_arg(q, "q", model.dof());
+        const Samples Q = batch_arg(q, "q", model.nq());
         py::array_t<double> out = new_array(result_shape<Result>(model, Q.rows()));
         for_each_sample(model, Q.rows(),
                         [&](Data& data, Index t) { write_sample(out, t, f(model, data, Q.row(t).transpose())); });
@@ -62,14 +62,14 @@ void def_of_state(py::module_& m, const char* name, OfState<Result> f, const cha
       [f](const Model& model, Data& data, const Array& q, const Array& qd) {
         check_workspace(model, data);
         const Index N = model.dof();
-        return to_array(f(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N)), Result::ColsAtCompileTime == 1);
+        return to_array(f(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N)), Result::ColsAtCompileTime == 1);
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, doc);
   m.def(
       (std::string(name) + "_batch").c_str(),
       [f](const Model& model, const Array& q, const Array& qd) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows());
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows());
         py::array_t<double> out = new_array(result_shape<Result>(model, Q.rows()));
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
           write_sample(out, t, f(model, data, Q.row(t).transpose(), QD.row(t).transpose()));

@@ -52,7 +52,7 @@ void def_rnea_derivatives(py::module_& m) {
       [](const Model& model, Data& data, const Array& q, const Array& qd, const Array& qdd) {
         check_workspace(model, data);
         const Index N = model.dof();
-        const auto d = rnea_derivatives(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N),
+        const auto d = rnea_derivatives(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N),
                                         vector_arg(qdd, "qdd", N));
         return py::make_tuple(to_array(d.dtau_dq), to_array(d.dtau_dqd));
       },
@@ -61,7 +61,7 @@ void def_rnea_derivatives(py::module_& m) {
       "rnea_derivatives_batch",
       [](const Model& model, const Array& q, const Array& qd, const Array& qdd) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows()),
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows()),
                       QDD = batch_arg(qdd, "qdd", N, Q.rows());
         const BatchResults out(Q.rows(), {{N, N}, {N, N}});
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
@@ -80,14 +80,14 @@ void def_gravity_jacobian(py::module_& m) {
       "gravity_jacobian",
       [](const Model& model, Data& data, const Array& q) {
         check_workspace(model, data);
-        return to_array(gravity_jacobian(model, data, vector_arg(q, "q", model.dof())));
+        return to_array(gravity_jacobian(model, data, vector_arg(q, "q", model.nq())));
       },
       "model"_a, "data"_a, "q"_a, doc);
   m.def(
       "gravity_jacobian_batch",
       [](const Model& model, const Array& q) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N);
+        const Samples Q = batch_arg(q, "q", model.nq());
         const BatchResults out(Q.rows(), {{N, N}});
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
           out.store(t, {&gravity_jacobian(model, data, Q.row(t).transpose())});
@@ -106,7 +106,7 @@ void def_coriolis_derivatives(py::module_& m) {
       [](const Model& model, Data& data, const Array& q, const Array& qd) {
         check_workspace(model, data);
         const Index N = model.dof();
-        const auto d = coriolis_derivatives(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N));
+        const auto d = coriolis_derivatives(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N));
         return py::make_tuple(to_array(d.dtau_dq), to_array(d.dtau_dqd));
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, doc);
@@ -114,7 +114,7 @@ void def_coriolis_derivatives(py::module_& m) {
       "coriolis_derivatives_batch",
       [](const Model& model, const Array& q, const Array& qd) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows());
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows());
         const BatchResults out(Q.rows(), {{N, N}, {N, N}});
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
           const auto d = coriolis_derivatives(model, data, Q.row(t).transpose(), QD.row(t).transpose());
@@ -134,7 +134,7 @@ void def_forward_dynamics_derivatives(py::module_& m) {
       [](const Model& model, Data& data, const Array& q, const Array& qd, const Array& tau) {
         check_workspace(model, data);
         const Index N = model.dof();
-        const auto d = forward_dynamics_derivatives(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N),
+        const auto d = forward_dynamics_derivatives(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N),
                                                     vector_arg(tau, "tau", N));
         return py::make_tuple(to_array(d.dqdd_dq), to_array(d.dqdd_dqd), to_array(d.dqdd_dtau));
       },
@@ -143,7 +143,7 @@ void def_forward_dynamics_derivatives(py::module_& m) {
       "forward_dynamics_derivatives_batch",
       [](const Model& model, const Array& q, const Array& qd, const Array& tau) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows()),
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows()),
                       TAU = batch_arg(tau, "tau", N, Q.rows());
         const BatchResults out(Q.rows(), {{N, N}, {N, N}, {N, N}});
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
@@ -166,7 +166,7 @@ void def_linearize(py::module_& m) {
         check_workspace(model, data);
         const Index N = model.dof();
         const auto lin =
-            linearize(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N), vector_arg(qdd, "qdd", N));
+            linearize(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N), vector_arg(qdd, "qdd", N));
         return py::make_tuple(to_array(lin.A), to_array(lin.B));
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, "qdd"_a, doc);
@@ -174,7 +174,7 @@ void def_linearize(py::module_& m) {
       "linearize_batch",
       [](const Model& model, const Array& q, const Array& qd, const Array& qdd) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows()),
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows()),
                       QDD = batch_arg(qdd, "qdd", N, Q.rows());
         const BatchResults out(Q.rows(), {{2 * N, 2 * N}, {2 * N, N}});
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {

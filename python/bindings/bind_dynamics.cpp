@@ -19,7 +19,7 @@ void def_mass_matrix(py::module_& m) {
       "crba",
       [](const Model& model, Data& data, const Array& q) {
         check_workspace(model, data);
-        const Vector Q = vector_arg(q, "q", model.dof());
+        const Vector Q = vector_arg(q, "q", model.nq());
         return to_array(crba(model, data, Q));
       },
       "model"_a, "data"_a, "q"_a, doc);
@@ -27,7 +27,7 @@ void def_mass_matrix(py::module_& m) {
       "crba_batch",
       [](const Model& model, const Array& q) {
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N);
+        const Samples Q = batch_arg(q, "q", model.nq());
         py::array_t<double> out = new_array({Q.rows(), N, N});
         double* M = out.mutable_data();
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
@@ -46,14 +46,14 @@ void def_energies(py::module_& m) {
       "kinetic_energy",
       [](const Model& model, Data& data, const Array& q, const Array& qd) {
         check_workspace(model, data);
-        const Vector Q = vector_arg(q, "q", model.dof()), QD = vector_arg(qd, "qd", model.dof());
+        const Vector Q = vector_arg(q, "q", model.nq()), QD = vector_arg(qd, "qd", model.dof());
         return kinetic_energy(model, data, Q, QD);
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, kinetic_doc);
   m.def(
       "kinetic_energy_batch",
       [](const Model& model, const Array& q, const Array& qd) {
-        const Samples Q = batch_arg(q, "q", model.dof()), QD = batch_arg(qd, "qd", model.dof(), Q.rows());
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", model.dof(), Q.rows());
         py::array_t<double> out = new_array({Q.rows()});
         double* E = out.mutable_data();
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
@@ -66,14 +66,14 @@ void def_energies(py::module_& m) {
       "potential_energy",
       [](const Model& model, Data& data, const Array& q) {
         check_workspace(model, data);
-        const Vector Q = vector_arg(q, "q", model.dof());
+        const Vector Q = vector_arg(q, "q", model.nq());
         return potential_energy(model, data, Q);
       },
       "model"_a, "data"_a, "q"_a, potential_doc);
   m.def(
       "potential_energy_batch",
       [](const Model& model, const Array& q) {
-        const Samples Q = batch_arg(q, "q", model.dof());
+        const Samples Q = batch_arg(q, "q", model.nq());
         py::array_t<double> out = new_array({Q.rows()});
         double* E = out.mutable_data();
         for_each_sample(model, Q.rows(),
@@ -114,7 +114,7 @@ void def_forced_function(py::module_& m, const std::string& name, ForcedAlgorith
         for (int frame : frames) check_frame(model, frame);
         check_array(W, "f_ext", {K, 6});
         ExternalForces fext;
-        return to_array(f(model, data, vector_arg(a, x1, N), vector_arg(b, x2, N), vector_arg(c, x3, N),
+        return to_array(f(model, data, vector_arg(a, x1, input_size(model, x1)), vector_arg(b, x2, N), vector_arg(c, x3, N),
                           wrenches(fext, frames, reference, W.data())),
                         true);
       },
@@ -125,7 +125,7 @@ void def_forced_function(py::module_& m, const std::string& name, ForcedAlgorith
       [f, x1, x2, x3](const Model& model, const Array& a, const Array& b, const Array& c,
                       const std::vector<int>& frames, const Array& W, Reference reference) {
         const Index N = model.dof(), K = static_cast<Index>(frames.size());
-        const Samples A = batch_arg(a, x1, N), B = batch_arg(b, x2, N, A.rows()), C = batch_arg(c, x3, N, A.rows());
+        const Samples A = batch_arg(a, x1, input_size(model, x1)), B = batch_arg(b, x2, N, A.rows()), C = batch_arg(c, x3, N, A.rows());
         for (int frame : frames) check_frame(model, frame);
         check_array(W, "f_ext", {A.rows(), K, 6});
         py::array_t<double> out = new_array({A.rows(), N});

@@ -28,7 +28,7 @@ void def_stiction(py::module_& m) {
          double velocity_threshold) {
         check_workspace(model, data);
         const int N = model.dof();
-        const Vector Q = vector_arg(q, "q", N), QD = vector_arg(qd, "qd", N), TAU = vector_arg(tau, "tau", N);
+        const Vector Q = vector_arg(q, "q", model.nq()), QD = vector_arg(qd, "qd", N), TAU = vector_arg(tau, "tau", N);
         forward_dynamics_stiction(model, data, Q, QD, TAU, velocity_threshold);
         py::array_t<bool> stuck(N);
         write_stuck(data, stuck.mutable_data());
@@ -39,7 +39,7 @@ void def_stiction(py::module_& m) {
       "forward_dynamics_stiction_batch",
       [](const Model& model, const Array& q, const Array& qd, const Array& tau, double velocity_threshold) {
         const int N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows()),
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows()),
                       TAU = batch_arg(tau, "tau", N, Q.rows());
         py::array_t<double> qdd = new_array({Q.rows(), N}), friction = new_array({Q.rows(), N});
         py::array_t<bool> stuck = new_flags(Q.rows(), N);

@@ -12,9 +12,23 @@ using namespace pybind11::literals;
 namespace {
 
 void bind_parameters(py::module_& m) {
-  py::native_enum<JointType>(m, "JointType", "enum.Enum", "Joint type: Revolute or Prismatic.")
+  py::native_enum<JointType>(m, "JointType", "enum.Enum",
+                             "Joint type: Revolute, Prismatic, or the multi-dof FreeFlyer, Spherical and Planar.")
       .value("Revolute", JointType::Revolute)
       .value("Prismatic", JointType::Prismatic)
+      .value("FreeFlyer", JointType::FreeFlyer)
+      .value("Spherical", JointType::Spherical)
+      .value("Planar", JointType::Planar)
+      .finalize();
+  py::native_enum<JointConfiguration>(m, "JointConfiguration", "enum.Enum",
+                                      "How a body's placement follows q: its own coordinate (Scalar), a multi-dof "
+                                      "joint's configuration (FreeFlyer, Spherical, Planar: its first sub-body), or "
+                                      "fixed to that (Rigid: the later sub-bodies).")
+      .value("Scalar", JointConfiguration::Scalar)
+      .value("FreeFlyer", JointConfiguration::FreeFlyer)
+      .value("Spherical", JointConfiguration::Spherical)
+      .value("Planar", JointConfiguration::Planar)
+      .value("Rigid", JointConfiguration::Rigid)
       .finalize();
   py::native_enum<Reference>(m, "Reference", "enum.Enum",
                              "Where a frame's twist or wrench is taken: LocalWorldAligned (the frame's origin, base "
@@ -180,7 +194,12 @@ void bind_model_class(py::module_& m) {
           "gravity", [](const Model& model) { return to_array(model.gravity, true); },
           [](Model& model, const Array& g) { model.set_gravity(fixed_arg<3, 1>(g, "gravity")); },
           "Gravity (3,) in the base frame.")
-      .def_property_readonly("dof", &Model::dof, "Number of independent coordinates N.")
+      .def_property_readonly("dof", &Model::dof, "Number of independent coordinates N (= nv).")
+      .def_property_readonly("nv", &Model::nv, "The size of the velocity, nv = dof.")
+      .def_property_readonly("nq", &Model::nq, "The size of the configuration q.")
+      .def_readonly("configurations", &Model::configuration, "How each body's placement follows q.")
+      .def_readonly("multi_dof_first", &Model::multi_dof_first, "The first body of each multi-dof joint.")
+      .def_readonly("multi_dof_names", &Model::multi_dof_names, "The name of each multi-dof joint.")
       .def_readwrite("name", &Model::name, "The robot's name (URDF <robot name>), may be empty.")
       .def_readonly("body_names", &Model::body_names)
       .def_readonly("joint_names", &Model::joint_names)

@@ -18,7 +18,7 @@ void def_jdot_qd(py::module_& m) {
         check_workspace(model, data);
         check_frame(model, frame);
         const Index N = model.dof();
-        return to_array(jdot_qd(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N), frame), true);
+        return to_array(jdot_qd(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N), frame), true);
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, "frame"_a, doc);
   m.def(
@@ -26,7 +26,7 @@ void def_jdot_qd(py::module_& m) {
       [](const Model& model, const Array& q, const Array& qd, int frame) {
         check_frame(model, frame);
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows());
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows());
         py::array_t<double> out = new_array({Q.rows(), 6});
         OutRows a(out.mutable_data(), Q.rows(), 6);
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {
@@ -45,7 +45,7 @@ void def_jacobian_derivative(py::module_& m) {
         check_workspace(model, data);
         check_frame(model, frame);
         const Index N = model.dof();
-        return to_array(jacobian_derivative(model, data, vector_arg(q, "q", N), vector_arg(qd, "qd", N), frame));
+        return to_array(jacobian_derivative(model, data, vector_arg(q, "q", model.nq()), vector_arg(qd, "qd", N), frame));
       },
       "model"_a, "data"_a, "q"_a, "qd"_a, "frame"_a, doc);
   m.def(
@@ -53,7 +53,7 @@ void def_jacobian_derivative(py::module_& m) {
       [](const Model& model, const Array& q, const Array& qd, int frame) {
         check_frame(model, frame);
         const Index N = model.dof();
-        const Samples Q = batch_arg(q, "q", N), QD = batch_arg(qd, "qd", N, Q.rows());
+        const Samples Q = batch_arg(q, "q", model.nq()), QD = batch_arg(qd, "qd", N, Q.rows());
         py::array_t<double> out = new_array({Q.rows(), 6, N});
         double* Jdot = out.mutable_data();
         for_each_sample(model, Q.rows(), [&](Data& data, Index t) {

@@ -17,6 +17,11 @@
 
 namespace robodyn::python {
 
+/// The size of an algorithm's input `name`: nq for the configuration q, nv for the others.
+inline Index input_size(const Model& model, const char* name) {
+  return std::string(name) == "q" ? model.nq() : model.dof();
+}
+
 void bind_model(py::module_& m);       // JointType, JointLimits, BodyInertia, Model, Data
 void bind_builders(py::module_& m);    // URDF and DH builders
 void bind_dynamics(py::module_& m);    // RNEA and its terms, CRBA, forward dynamics, energy

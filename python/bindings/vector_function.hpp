@@ -20,13 +20,13 @@ inline void def_vector_function(py::module_& m, const char* name, Algorithm1 f, 
       name,
       [f, x1](const Model& model, Data& data, const Array& a) {
         check_workspace(model, data);
-        return to_array(f(model, data, vector_arg(a, x1, model.dof())), true);
+        return to_array(f(model, data, vector_arg(a, x1, input_size(model, x1))), true);
       },
       py::arg("model"), py::arg("data"), py::arg(x1), doc);
   m.def(
       (std::string(name) + "_batch").c_str(),
       [f, x1](const Model& model, const Array& a) {
-        const Samples A = batch_arg(a, x1, model.dof());
+        const Samples A = batch_arg(a, x1, input_size(model, x1));
         py::array_t<double> out = new_array({A.rows(), A.cols()});
         OutRows y(out.mutable_data(), A.rows(), A.cols());
         for_each_sample(model, A.rows(), [&](Data& data, Index t) { y.row(t) = f(model, data, A.row(t).transpose()); });
@@ -43,14 +43,14 @@ inline void def_vector_function(py::module_& m, const char* name, Algorithm2 f, 
       [f, x1, x2](const Model& model, Data& data, const Array& a, const Array& b) {
         check_workspace(model, data);
         const int N = model.dof();
-        return to_array(f(model, data, vector_arg(a, x1, N), vector_arg(b, x2, N)), true);
+        return to_array(f(model, data, vector_arg(a, x1, input_size(model, x1)), vector_arg(b, x2, N)), true);
       },
       py::arg("model"), py::arg("data"), py::arg(x1), py::arg(x2), doc);
   m.def(
       (std::string(name) + "_batch").c_str(),
       [f, x1, x2](const Model& model, const Array& a, const Array& b) {
         const int N = model.dof();
-        const Samples A = batch_arg(a, x1, N), B = batch_arg(b, x2, N, A.rows());
+        const Samples A = batch_arg(a, x1, input_size(model, x1)), B = batch_arg(b, x2, N, A.rows());
         py::array_t<double> out = new_array({A.rows(), N});
         OutRows y(out.mutable_data(), A.rows(), N);
         for_each_sample(model, A.rows(), [&](Data& data, Index t) {
@@ -69,14 +69,14 @@ inline void def_vector_function(py::module_& m, const char* name, Algorithm3 f, 
       [f, x1, x2, x3](const Model& model, Data& data, const Array& a, const Array& b, const Array& c) {
         check_workspace(model, data);
         const int N = model.dof();
-        return to_array(f(model, data, vector_arg(a, x1, N), vector_arg(b, x2, N), vector_arg(c, x3, N)), true);
+        return to_array(f(model, data, vector_arg(a, x1, input_size(model, x1)), vector_arg(b, x2, N), vector_arg(c, x3, N)), true);
       },
       py::arg("model"), py::arg("data"), py::arg(x1), py::arg(x2), py::arg(x3), doc);
   m.def(
       (std::string(name) + "_batch").c_str(),
       [f, x1, x2, x3](const Model& model, const Array& a, const Array& b, const Array& c) {
         const int N = model.dof();
-        const Samples A = batch_arg(a, x1, N), B = batch_arg(b, x2, N, A.rows()), C = batch_arg(c, x3, N, A.rows());
+        const Samples A = batch_arg(a, x1, input_size(model, x1)), B = batch_arg(b, x2, N, A.rows()), C = batch_arg(c, x3, N, A.rows());
         py::array_t<double> out = new_array({A.rows(), N});
         OutRows y(out.mutable_data(), A.rows(), N);
         for_each_sample(model, A.rows(), [&](Data& data, Index t) {

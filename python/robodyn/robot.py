@@ -27,7 +27,9 @@ from ._system import System
 from .closed_chain import ClosedChainRobot
 from .errors import ModelWarning
 
-_JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic}
+_JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic,
+                "floating": _core.JointType.FreeFlyer, "spherical": _core.JointType.Spherical,
+                "planar": _core.JointType.Planar}
 _DH_CONVENTIONS = {"standard": _core.DHConvention.Standard, "modified": _core.DHConvention.Modified}
 _LIMIT_DEFAULTS = {"lower": -np.inf, "upper": np.inf, "velocity": np.inf, "effort": np.inf}
 _DH_KEYS = {"a", "alpha", "d", "theta", "type", "mass", "com", "inertia", "limits"}
@@ -355,8 +357,19 @@ class Robot(System):
 
     @property
     def dof(self) -> int:
-        """N, the number of joint coordinates."""
+        """N, the number of joint coordinates: the size of velocities, nv."""
         return self._model.dof
+
+    @property
+    def nv(self) -> int:
+        """The size of velocities, accelerations and torques (= dof)."""
+        return self._model.nv
+
+    @property
+    def nq(self) -> int:
+        """The size of the configuration q: nv plus one per free-flyer, spherical and planar joint
+        (docs/math.md, "Multi-dof joints")."""
+        return self._model.nq
 
     @property
     def joint_names(self) -> list[str]:

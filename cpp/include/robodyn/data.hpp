@@ -41,6 +41,7 @@ struct CrbaFrame {
   int parent_axis = 2;  // the parent's joint axis index (2: revolute, 5: prismatic), where forces handed to it are read
   double c_theta = 1.0, s_theta = 0.0;  // cos and sin of theta
   double c_alpha = 1.0, s_alpha = 0.0, c_2alpha = 1.0, s_2alpha = 0.0;  // cos and sin of alpha and 2 alpha
+  Eigen::Vector2d parent_turn{1.0, 0.0};  // a multi-dof joint's first sub-body: (cos, sin) of its parent's turn
 };
 
 /// CRBA's frames of every body of `model`.
@@ -53,11 +54,20 @@ std::uint64_t fingerprint(const Model& model);
 /// Whether this build of the library compares fingerprints (debug builds: NDEBUG not defined).
 bool checks_model_fingerprint();
 
-/// The joint layer: a joint's sizes in the configuration q (nq) and the velocity qd (nv), 1 and 1
-/// for the revolute and prismatic joints of today (a spherical joint: 4 and 3, a floating one: 7
-/// and 6). DataTpl holds each joint's offsets, idx_q and idx_v.
-constexpr int joint_nq(JointType) { return 1; }
-constexpr int joint_nv(JointType) { return 1; }
+/// The joint layer: the entries of the configuration q that place a body (JointConfiguration): 1
+/// for a 1-dof joint, 7 for a free-flyer's first sub-body, 4 for a spherical or planar joint's, 0
+/// for the sub-bodies after it. Each body has one velocity coordinate. DataTpl holds the offsets
+/// idx_q and idx_v.
+constexpr int joint_nq(JointConfiguration c) {
+  switch (c) {
+    case JointConfiguration::Scalar: return 1;
+    case JointConfiguration::FreeFlyer: return 7;
+    case JointConfiguration::Spherical:
+    case JointConfiguration::Planar: return 4;
+    case JointConfiguration::Rigid: return 0;
+  }
+  return 1;
+}
 
 }  // namespace detail
 
@@ -81,8 +91,7 @@ struct DataTpl {
   // the model this workspace was built for: CRBA's frames and the model's fingerprint
   std::vector<detail::CrbaFrame> crba_frame;
   std::uint64_t model_fingerprint = 0;
-  // the joint layer: joint i's first entries in the tree's q and qd (sizes detail::joint_nq,
-  // detail::joint_nv of its type)
+  // the joint layer: body i's first entries in the tree's q (detail::joint_nq of them) and qd (one)
   std::vector<int> idx_q, idx_v;
 
   // kinematics, per body (internal frames)

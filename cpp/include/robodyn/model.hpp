@@ -1,5 +1,6 @@
-// The constant description of a robot: a kinematic tree of bodies, each moved by one
-// revolute or prismatic joint, with fixed links merged into their parents.
+// The constant description of a robot: a kinematic tree of bodies, each moved by one joint
+// (revolute, prismatic, or a multi-dof free-flyer, spherical or planar joint), with fixed links
+// merged into their parents.
 #pragma once
 
 #include <limits>
@@ -22,7 +23,17 @@ class ModelError : public std::invalid_argument {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-enum class JointType { Revolute, Prismatic };
+/// A joint's kind. Revolute and prismatic joints have one coordinate; a free-flyer (nq 7, nv 6), a
+/// spherical joint (nq 4, nv 3) and a planar joint (nq 4, nv 3) have the configurations and
+/// velocities of Pinocchio's JointModelFreeFlyer, JointModelSpherical and JointModelPlanar
+/// (docs/math.md §1.6).
+enum class JointType { Revolute, Prismatic, FreeFlyer, Spherical, Planar };
+
+/// How a body's placement follows the configuration q (docs/math.md §1.6). A multi-dof joint
+/// moves a chain of sub-bodies at one origin, one per velocity coordinate: the first is placed by
+/// the joint's configuration (FreeFlyer, Spherical, Planar: nq 7, 4, 4 entries of q), the others
+/// are Rigid, fixed to the first; the last carries the body. A 1-dof joint's body is Scalar.
+enum class JointConfiguration : unsigned char { Scalar, FreeFlyer, Spherical, Planar, Rigid };
 
 /// What the builders require of inertial parameters: Physical, finite values that a rigid body
 /// can have (validate_inertia); Finite, finite values with mass >= 0 only (a robot file's body
@@ -83,7 +94,9 @@ struct Frame {
 /// Kinematic tree. Bodies are numbered 0..nbodies()-1 with parent[i] < i (-1: base).
 /// Every joint is re-expressed at build time so that it moves about the local z axis
 /// of its body's internal frame, whose origin lies on the joint axis; `user_frame[i]`
-/// places the body frame the user defined (URDF link frame, DH frame, ...) in it.
+/// places the body frame the user defined (URDF link frame, DH frame, ...) in it. A multi-dof
+/// joint is a chain of sub-bodies, one per velocity coordinate (JointConfiguration), so that
+/// the tree has one body per velocity coordinate: nbodies() = tree_dof() = nv.
 ///
 /// The robot's N independent coordinates q map to the tree's joint coordinates through a
 /// constant coordinate map q_tree = T q + q_0 (docs/design.md §3; none: T = I). Motors add the
@@ -97,7 +110,10 @@ class Model {
   /// link or the base); `joint_placement` places the joint frame in that frame;
   /// `axis` is the joint axis in the joint frame; `body_placement` places the body
   /// frame in the moving joint frame (identity in URDF). `inertia` is given in the body
-  /// frame and checked by `check`. Returns the body index.
+  /// frame and checked by `check`. Returns the body index. A FreeFlyer, Spherical or Planar joint
+  /// ignores `axis` (the planar joint moves in the joint frame's x-y plane) and adds its
+  /// sub-bodies, named `name` + "_" + the coordinate (tx, ty, tz, rx, ry, rz), the last one
+  /// `name`; its coordinates are named `joint_name` + the same suffix. Returns the last body.
   int add_body(const std::string& name, const std::string& parent, const std::string& joint_name,
                JointType type, const Vector3d& axis, const Placement& joint_placement,
                const BodyInertia& inertia, const JointLimits& limits = {},
@@ -127,6 +143,10 @@ class Model {
   void set_friction(int i, const JointFriction& friction);
 
   int dof() const { return has_coordinate_map() ? static_cast<int>(T.cols()) : tree_dof(); }
+  int nv() const { return dof(); }
+  /// The size of the configuration q: nv plus one per spherical or planar joint and per free-flyer.
+  int nq() const { return dof() + static_cast<int>(multi_dof_first.size()); }
+  bool has_multi_dof_joints() const { return !multi_dof_first.empty(); }
   int tree_dof() const { return static_cast<int>(parent.size()); }
   int nbodies() const { return static_cast<int>(parent.size()); }
   int frame_id(const std::string& name) const;  // throws ModelError if unknown
@@ -140,7 +160,12 @@ class Model {
 
   // ---- the tree, one entry per body (read-only for algorithms) ----
   std::vector<int> parent;
-  std::vector<JointType> joint_type;
+  std::vector<JointType> joint_type;  // Revolute or Prismatic: the body's motion (a sub-body's too)
+  std::vector<JointConfiguration> configuration;
+  std::vector<int> joint_first;      // the last sub-body of a multi-dof joint: the joint's first body; else i
+  std::vector<Vector6d> joint_motion;  // S_i in the internal frame of its joint's last body
+  std::vector<int> multi_dof_first;  // the first body of each multi-dof joint, in order
+  std::vector<std::string> multi_dof_names;  // and its joint's name
   std::vector<Transform> X_tree;     // ^i X_parent(i) at q = 0, internal frames
   std::vector<Inertia> I;            // spatial inertia in the internal frame (merged links included)
   std::vector<Placement> user_frame; // the user's body frame in the internal frame
@@ -164,6 +189,13 @@ class Model {
 
  private:
   Placement internal_placement_(int frame) const;  // frame placement in its body's internal frame
+  void check_new_body_(const std::string& name, const std::string& joint_name, const JointLimits& limits) const;
+  void push_body_(const std::string& name, int parent_body, const std::string& joint_name, JointType type,
+                  JointConfiguration config, const Transform& X, const Inertia& inertia, const Placement& user,
+                  const Vector3d& axis, const JointLimits& limits, int first);
+  int add_multi_dof_body_(const std::string& name, int frame, const std::string& joint_name, JointType type,
+                          const Placement& joint_placement, const BodyInertia& inertia, const JointLimits& limits,
+                          const Placement& body_placement);
 };
 
 /// The kinematic tree of `model` alone, one coordinate per joint: bodies, frames, gravity and end

@@ -4,6 +4,7 @@
 #include "robodyn/aba.hpp"
 #include "robodyn/centroidal.hpp"
 #include "robodyn/closed_chain.hpp"
+#include "robodyn/configuration.hpp"
 #include "robodyn/controllers.hpp"
 #include "robodyn/coriolis.hpp"
 #include "robodyn/crba.hpp"
