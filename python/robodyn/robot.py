@@ -30,6 +30,7 @@ from .errors import ModelWarning
 _JOINT_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic,
                 "floating": _core.JointType.FreeFlyer, "spherical": _core.JointType.Spherical,
                 "planar": _core.JointType.Planar}
+_ONE_DOF_TYPES = {"revolute": _core.JointType.Revolute, "prismatic": _core.JointType.Prismatic}
 _DH_CONVENTIONS = {"standard": _core.DHConvention.Standard, "modified": _core.DHConvention.Modified}
 _LIMIT_DEFAULTS = {"lower": -np.inf, "upper": np.inf, "velocity": np.inf, "effort": np.inf}
 _DH_KEYS = {"a", "alpha", "d", "theta", "type", "mass", "com", "inertia", "limits"}
@@ -109,11 +110,11 @@ def _inertia(mass: float, com: Any, inertia: Any) -> _core.BodyInertia:
     return _core.BodyInertia(mass, com, np.zeros((3, 3)) if inertia is None else inertia)
 
 
-def _joint_type(joint: str, where: str) -> _core.JointType:
+def _joint_type(joint: str, where: str, types: dict = _JOINT_TYPES) -> _core.JointType:
     try:
-        return _JOINT_TYPES[joint]
+        return types[joint]
     except KeyError:
-        raise ValueError(f"{where}: joint type {joint!r} is not one of {list(_JOINT_TYPES)}") from None
+        raise ValueError(f"{where}: joint type {joint!r} is not one of {list(types)}") from None
 
 
 def _dh_row(row: dict, i: int) -> _core.DHRow:
@@ -123,7 +124,7 @@ def _dh_row(row: dict, i: int) -> _core.DHRow:
         raise ValueError(f"{where}: unknown keys {sorted(unknown)}, expected some of {sorted(_DH_KEYS)}")
     return _core.DHRow(
         row.get("a", 0.0), row.get("alpha", 0.0), row.get("d", 0.0), row.get("theta", 0.0),
-        _joint_type(row.get("type", "revolute"), where),
+        _joint_type(row.get("type", "revolute"), where, _ONE_DOF_TYPES),
         _inertia(row.get("mass", 0.0), row.get("com", (0.0, 0.0, 0.0)), row.get("inertia")),
         _joint_limits(row.get("limits"), where),
     )
