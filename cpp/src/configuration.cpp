@@ -49,11 +49,11 @@ void detail::check_configuration(const Model& model, const Eigen::Ref<const Vect
     const int at = configuration_offset(model, static_cast<int>(k)) + offset;
     const double norm = q.segment(at, count).norm();
     if (!(std::abs(norm - 1.0) <= kUnitTolerance))
-      throw std::invalid_argument("q[" + std::to_string(at) + ":" + std::to_string(at + count) + "], the " +
+      throw std::invalid_argument("q[" + std::to_string(at) + ":" + std::to_string(at + count) + "] (the " +
+                                  (count == 4 ? "quaternion" : "(cos, sin)") + " of the " +
                                   configuration_name(model.configuration[first]) + " joint '" +
-                                  model.multi_dof_names[k] +
-                                  "''s " + (count == 4 ? "quaternion" : "(cos, sin)") + ", has norm " +
-                                  detail::fmt(norm) + "; it must be 1 within " + detail::fmt(kUnitTolerance));
+                                  model.multi_dof_names[k] + "') has norm " + detail::fmt(norm) +
+                                  ", not 1 within 1e-6");
   }
 }
 
