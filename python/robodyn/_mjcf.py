@@ -14,6 +14,10 @@ import numpy as np
 from .errors import ModelWarning
 
 _INSTALL = 'Robot.from_mjcf needs the mujoco package: pip install "robodyn[mujoco]"'
+_FREE_SUFFIXES = ("tx", "ty", "tz", "rx", "ry", "rz")
+_BALL_SUFFIXES = ("rx", "ry", "rz")
+_JOINT_KINDS = {"mjJNT_HINGE": "revolute", "mjJNT_SLIDE": "prismatic", "mjJNT_BALL": "spherical",
+                "mjJNT_FREE": "floating"}
 _SILENCE = (" (from_mjcf(..., strict=True) refuses it; warnings.simplefilter('ignore', robodyn.ModelWarning) "
             "silences this)")
 
@@ -29,7 +33,7 @@ class _Names(NamedTuple):
 
 
 class _Actuation(NamedTuple):
-    """What the actuators give each joint (arrays of njnt)."""
+    """What the actuators give each hinge and slide joint (arrays of nv, indexed by the joint's dof)."""
 
     gear: np.ndarray      # n_r of the joint's motor, 1 without one
     effort: np.ndarray    # the largest torque (force) the actuators may apply, inf without a bound
@@ -44,17 +48,16 @@ def load(robot_type: Callable[..., Any], path_or_xml: str | os.PathLike, gravity
     mujoco = _mujoco()
     m = _compile(mujoco, path_or_xml)
     names = _names(mujoco, m)
-    _refuse_multi_dof(mujoco, m, names)
     _require_finite(m, names)
     notes: list[str] = []  # what robodyn reads approximately or not at all
     actuation = _actuation(mujoco, m, names, notes)
     robot = robot_type(gravity=_gravity(mujoco, m) if gravity is None else gravity, base=names.body[0])
     robot.name = m.names.split(b"\0", 1)[0].decode()
     for b in range(1, m.nbody):
-        _add_body(mujoco, m, robot, b, names, actuation.effort)
+        _add_body(mujoco, m, robot, b, names, actuation.effort, notes)
     for s in range(m.nsite):
         robot.add_frame(names.site[s], names.body[m.site_bodyid[s]], _pose(mujoco, m.site_pos[s], m.site_quat[s]))
-    _set_motors(m, robot, names, actuation)
+    _set_motors(mujoco, m, robot, names, actuation, notes)
     if friction:
         _set_friction(mujoco, m, robot, actuation)
     notes += _unmodelled(mujoco, m, names)
@@ -115,16 +118,46 @@ def _mj_names(mujoco: Any, m: Any, kind: Any, count: int, stem: str, taken: set)
     return [n if n else _unique(f"{stem}{k}", taken) for k, n in enumerate(named)]
 
 
+def _suffixes(mujoco: Any, m: Any, j: int) -> tuple:
+    """The suffixes robodyn appends to the names of a free or ball joint's sub-bodies and
+    coordinates (docs/math.md, "Multi-dof joints"); none for a hinge or slide."""
+    return {int(mujoco.mjtJoint.mjJNT_FREE): _FREE_SUFFIXES,
+            int(mujoco.mjtJoint.mjJNT_BALL): _BALL_SUFFIXES}.get(int(m.jnt_type[j]), ())
+
+
+def _free_of_derived(name: str, suffixes: Sequence[str], taken: set, own: bool) -> str:
+    """`name` (taken by the object itself when `own`), or name_1, name_2, ... where a derived
+    name name_<suffix> is taken; the derived names recorded as taken."""
+    if own:
+        taken.discard(name)
+    candidate, k = name, 0
+    while candidate in taken or any(f"{candidate}_{s}" in taken for s in suffixes):
+        k += 1
+        candidate = f"{name}_{k}"
+    taken.update({candidate, *(f"{candidate}_{s}" for s in suffixes)})
+    return candidate
+
+
 def _names(mujoco: Any, m: Any) -> _Names:
-    """robodyn's names of the model's bodies, joints, in-between bodies, sites and actuators."""
+    """robodyn's names of the model's bodies, joints, in-between bodies, sites and actuators.
+    A free or ball joint also names robodyn's sub-bodies <frame>_rx, ... and coordinates
+    <joint>_rx, ...: where one of those is taken, the frame or joint gets a suffix _1, _2, ..."""
     obj = mujoco.mjtObj
     frames: set = set()  # bodies, the bodies between joints and sites share robodyn's frame names
     body = _mj_names(mujoco, m, obj.mjOBJ_BODY, m.nbody, "body", frames)
-    joint = _mj_names(mujoco, m, obj.mjOBJ_JOINT, m.njnt, "joint", set())
+    coordinates: set = set()
+    joint = _mj_names(mujoco, m, obj.mjOBJ_JOINT, m.njnt, "joint", coordinates)
+    for j in range(m.njnt):
+        joint[j] = _free_of_derived(joint[j], _suffixes(mujoco, m, j), coordinates, own=True)
     between: list = [None] * m.njnt
     for b in range(1, m.nbody):
-        for j in range(m.body_jntadr[b], m.body_jntadr[b] + m.body_jntnum[b] - 1):
-            between[j] = _unique(f"{body[b]}/{joint[j]}", frames)
+        joints = range(m.body_jntadr[b], m.body_jntadr[b] + m.body_jntnum[b])
+        for j in joints:
+            sub_bodies = _suffixes(mujoco, m, j)[:-1]  # the last sub-body is the frame itself
+            if j != joints[-1]:
+                between[j] = _free_of_derived(f"{body[b]}/{joint[j]}", sub_bodies, frames, own=False)
+            elif sub_bodies:
+                body[b] = _free_of_derived(body[b], sub_bodies, frames, own=True)
     site = [_unique(n, frames) for n in _mj_names(mujoco, m, obj.mjOBJ_SITE, m.nsite, "site", set())]
     actuator = _mj_names(mujoco, m, obj.mjOBJ_ACTUATOR, m.nu, "actuator", set())
     return _Names(body, joint, between, site, actuator)
@@ -132,16 +165,6 @@ def _names(mujoco: Any, m: Any) -> _Names:
 
 def _quoted(names: Sequence[str]) -> str:
     return ", ".join(f"'{n}'" for n in names)
-
-
-def _refuse_multi_dof(mujoco: Any, m: Any, names: _Names) -> None:
-    """A ValueError naming the first ball or free joint."""
-    kinds = {int(mujoco.mjtJoint.mjJNT_BALL): "ball", int(mujoco.mjtJoint.mjJNT_FREE): "free"}
-    for j in range(m.njnt):
-        if int(m.jnt_type[j]) in kinds:
-            raise ValueError(f"joint '{names.joint[j]}' is a {kinds[int(m.jnt_type[j])]} joint: floating bases and "
-                             f"multi-dof joints are not supported yet (a later issue); robodyn reads hinge and "
-                             f"slide joints")
 
 
 def _require_finite(m: Any, names: _Names) -> None:
@@ -189,23 +212,36 @@ def _inertia(mujoco: Any, m: Any, b: int) -> dict:
             "inertia": R @ np.diag(m.body_inertia[b]) @ R.T}
 
 
-def _joint_placements(mujoco: Any, m: Any, j: int) -> tuple:
-    """(origin, body_origin) of joint j in add_body's terms: MuJoCo moves the body's current frame F
-    to F T(p) R(a, q - q0) T(-p) (hinge, anchor p) or F T(a (q - q0)) (slide), and
-    R(a, q - q0) = R(a, q) R(a, -q0)."""
-    a, q0 = m.jnt_axis[j], float(m.qpos0[m.jnt_qposadr[j]])
-    if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE:
-        p = m.jnt_pos[j]
-        return _shift(p), _turn(mujoco, a, -q0) @ _shift(-p)
-    return np.eye(4), _shift(-q0 * a)
+def _joint_placements(mujoco: Any, m: Any, j: int, placement: np.ndarray) -> tuple:
+    """(origin, body_origin) of joint j in add_body's terms, `placement` the body's current frame
+    F in its parent's at qpos0. MuJoCo moves F to F T(p) R(a, q - q0) T(-p) (hinge, anchor p),
+    F T(a (q - q0)) (slide) or F T(p) R(quat) T(-p) (ball, quat = qpos: qpos0 is the identity),
+    with R(a, q - q0) = R(a, q) R(a, -q0); a free joint places the body in the world by qpos
+    itself (the body's pos and quat are its qpos0, and its anchor is the body origin)."""
+    kind = m.jnt_type[j]
+    if kind == mujoco.mjtJoint.mjJNT_FREE:
+        return np.eye(4), np.eye(4)
+    a, q0, p = m.jnt_axis[j], float(m.qpos0[m.jnt_qposadr[j]]), m.jnt_pos[j]
+    if kind == mujoco.mjtJoint.mjJNT_HINGE:
+        return placement @ _shift(p), _turn(mujoco, a, -q0) @ _shift(-p)
+    if kind == mujoco.mjtJoint.mjJNT_BALL:
+        return placement @ _shift(p), _shift(-p)
+    return placement, _shift(-q0 * a)
 
 
-def _limits(m: Any, j: int, effort: float) -> dict:
+def _limits(mujoco: Any, m: Any, j: int, effort: float, name: str, notes: list) -> dict:
+    """A hinge's or slide's range and effort limit; a ball joint's range (a cone) is noted, robodyn's
+    spherical joints being unbounded."""
+    if _suffixes(mujoco, m, j):
+        if m.jnt_limited[j]:
+            notes.append(f"joint '{name}': the range of a ball joint (rotation angle at most {m.jnt_range[j, 1]:g} "
+                         f"rad) is ignored: robodyn's spherical joints are unbounded")
+        return {}
     lower, upper = m.jnt_range[j] if m.jnt_limited[j] else (-np.inf, np.inf)
     return {"lower": float(lower), "upper": float(upper), "effort": float(effort)}
 
 
-def _add_body(mujoco: Any, m: Any, robot: Any, b: int, names: _Names, effort: np.ndarray) -> None:
+def _add_body(mujoco: Any, m: Any, robot: Any, b: int, names: _Names, effort: np.ndarray, notes: list) -> None:
     """Body b on its joints in sequence (massless bodies between them), or welded without joints."""
     parent = names.body[m.body_parentid[b]]
     placement = _pose(mujoco, m.body_pos[b], m.body_quat[b])  # the body frame in its parent's at qpos0
@@ -214,13 +250,13 @@ def _add_body(mujoco: Any, m: Any, robot: Any, b: int, names: _Names, effort: np
     if not joints:
         robot.add_body(names.body[b], parent, joint="fixed", origin=placement, **inertia)
         return
-    kinds = {int(mujoco.mjtJoint.mjJNT_HINGE): "revolute", int(mujoco.mjtJoint.mjJNT_SLIDE): "prismatic"}
     for j in joints:
         last = j == joints[-1]
         child = names.body[b] if last else names.between[j]
-        origin, body_origin = _joint_placements(mujoco, m, j)
-        robot.add_body(child, parent, kinds[int(m.jnt_type[j])], axis=m.jnt_axis[j], origin=placement @ origin,
-                       body_origin=body_origin, joint_name=names.joint[j], limits=_limits(m, j, effort[j]),
+        origin, body_origin = _joint_placements(mujoco, m, j, placement)
+        limits = _limits(mujoco, m, j, effort[m.jnt_dofadr[j]], names.joint[j], notes)
+        robot.add_body(child, parent, _JOINT_KINDS[mujoco.mjtJoint(m.jnt_type[j]).name], axis=m.jnt_axis[j],
+                       origin=origin, body_origin=body_origin, joint_name=names.joint[j], limits=limits,
                        **(inertia if last else {}))
         parent, placement = child, np.eye(4)
 
@@ -271,17 +307,24 @@ def _ignored_actuator(mujoco: Any, m: Any, a: int, name: str) -> str:
 
 
 def _actuation(mujoco: Any, m: Any, names: _Names, notes: list) -> _Actuation:
-    """Gear ratio, effort limit, armature and damping per joint from the actuators (and the joints'
-    actuatorfrcrange)."""
-    gear, effort = np.ones(m.njnt), np.full(m.njnt, np.inf)
-    armature, damping = np.zeros(m.njnt), np.zeros(m.njnt)
+    """Gear ratio, effort limit, armature and damping per hinge and slide joint from the actuators
+    (and the joints' actuatorfrcrange)."""
+    gear, effort = np.ones(m.nv), np.full(m.nv, np.inf)
+    armature, damping = np.zeros(m.nv), np.zeros(m.nv)
     motor_of: dict = {}
     for a in range(m.nu):
         name = names.actuator[a]
         if m.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT:
             notes.append(_ignored_actuator(mujoco, m, a, name) + ", its armature and damping too")
             continue
-        j, n = int(m.actuator_trnid[a, 0]), float(m.actuator_gear[a, 0])
+        joint = int(m.actuator_trnid[a, 0])
+        if _suffixes(mujoco, m, joint):
+            kind = mujoco.mjtJoint(m.jnt_type[joint]).name[6:].lower()
+            notes.append(f"actuator '{name}' on the {kind} joint '{names.joint[joint]}' is ignored, its armature and "
+                         f"damping too: robodyn reads motors on hinge and slide joints; the torques it would apply "
+                         f"are inputs tau of robodyn")
+            continue
+        j, n = int(m.jnt_dofadr[joint]), float(m.actuator_gear[a, 0])
         for key, value in (("gear", n), ("armature", m.actuator_armature[a]), ("damping", m.actuator_damping[a])):
             if not np.isfinite(value):
                 raise ValueError(f"actuator '{name}': {key} must be finite, got {value}")
@@ -291,7 +334,7 @@ def _actuation(mujoco: Any, m: Any, names: _Names, notes: list) -> _Actuation:
         if not _is_motor(mujoco, m, a) or n == 0.0:
             notes.append(_ignored_actuator(mujoco, m, a, name) + ("" if n else " (gear 0)"))
         elif j in motor_of:
-            notes.append(f"actuator '{name}' is ignored: joint '{names.joint[j]}' has motor '{motor_of[j]}', "
+            notes.append(f"actuator '{name}' is ignored: joint '{names.joint[joint]}' has motor '{motor_of[j]}', "
                          f"whose gear and force range robodyn reads")
         else:
             motor_of[j] = name
@@ -299,27 +342,42 @@ def _actuation(mujoco: Any, m: Any, names: _Names, notes: list) -> _Actuation:
             effort[j] = abs(n) * _motor_force(mujoco, m, a, name, notes)
     for j in np.flatnonzero(m.jnt_actfrclimited):
         bound = _bound(m.jnt_actfrcrange[j], f"joint '{names.joint[j]}': actuatorfrcrange", notes)
-        effort[j] = min(effort[j], bound)
+        effort[m.jnt_dofadr[j]] = min(effort[m.jnt_dofadr[j]], bound)
     return _Actuation(gear, effort, armature, damping)
 
 
-def _set_motors(m: Any, robot: Any, names: _Names, actuation: _Actuation) -> None:
-    """B_m = diag(armature) exactly: a motor with I_m = armature / n_r^2 on each joint with armature."""
-    B = m.dof_armature + actuation.armature  # hinge and slide joints: dof j is joint j
+def _free_armature(mujoco: Any, m: Any, names: _Names, notes: list) -> np.ndarray:
+    """dof_armature without that of free joints, which is noted: MuJoCo adds it for the linear
+    velocity in world axes, whose rate differs from that of robodyn's body-axes velocity by
+    omega x v, so B_m would lack a velocity term."""
+    B = m.dof_armature.copy()
+    free = m.jnt_type[m.dof_jntid] == mujoco.mjtJoint.mjJNT_FREE
+    for j in np.unique(m.dof_jntid[free & (B != 0.0)]):
+        notes.append(f"joint '{names.joint[j]}': the armature of a free joint is ignored: MuJoCo adds it to the "
+                     f"linear velocity in world axes, which robodyn's reflected inertia B_m cannot express")
+    B[free] = 0.0
+    return B
+
+
+def _set_motors(mujoco: Any, m: Any, robot: Any, names: _Names, actuation: _Actuation, notes: list) -> None:
+    """B_m = diag(armature) exactly: a motor with I_m = armature / n_r^2 on each coordinate with armature
+    (a ball joint's armature on each of its three)."""
+    B = _free_armature(mujoco, m, names, notes) + actuation.armature
+    joint = [names.joint[j] for j in m.dof_jntid]
     for j in np.flatnonzero(~(np.isfinite(B) & (B >= 0.0))):
-        raise ValueError(f"joint '{names.joint[j]}': armature must be finite and non-negative, got {B[j]}")
+        raise ValueError(f"joint '{joint[j]}': armature must be finite and non-negative, got {B[j]}")
     driven = np.flatnonzero(B > 0.0)
     with np.errstate(all="ignore"):  # only the joints with armature are checked and used
         I_m = B / actuation.gear**2
     for j in driven[~np.isfinite(I_m[driven])]:
-        raise ValueError(f"joint '{names.joint[j]}': the rotor inertia armature / gear^2 = {B[j]} / "
+        raise ValueError(f"joint '{joint[j]}': the rotor inertia armature / gear^2 = {B[j]} / "
                          f"{actuation.gear[j]}^2 overflows")
     if driven.size == 0:
         return
-    try:  # a motor on each joint with armature: theta_m = Gamma q, one row of diag(gear) per motor
+    try:  # a motor on each coordinate with armature: theta_m = Gamma q, one row of diag(gear) per motor
         robot.set_motors(I_m[driven], actuation.gear[driven], joints=driven)
     except ValueError as error:  # e.g. gears so far apart that Gamma is numerically singular
-        motors = ", ".join(f"'{names.joint[j]}' (gear {actuation.gear[j]:g})" for j in driven)
+        motors = ", ".join(f"'{robot.joint_names[j]}' (gear {actuation.gear[j]:g})" for j in driven)
         raise ValueError(f"joints {motors}: robodyn refuses their motors: {error}") from None
 
 
@@ -397,3 +455,134 @@ def _report(notes: list, strict: bool) -> None:
         raise ValueError("from_mjcf(strict=True) refuses what robodyn does not read exactly: " + "; ".join(notes))
     for note in notes:
         warnings.warn(f"MJCF {note}{_SILENCE}", ModelWarning, stacklevel=4)
+
+
+# ---- MuJoCo's coordinates (qpos, qvel, qacc, qfrc) and robodyn's (q, qd, qdd, tau) ----
+class _Layout(NamedTuple):
+    """Where the free-flyer and spherical joints of a model sit in q and in qd (robodyn's order,
+    which is MuJoCo's: hinge, slide, ball and free joints in body order, one block each)."""
+
+    nq: int
+    nv: int
+    free: list       # (q offset, v offset) of each free-flyer joint
+    spherical: list  # (q offset, v offset) of each spherical joint
+
+
+_CONFIGURATION_SIZE = {"Scalar": 1, "FreeFlyer": 7, "Spherical": 4, "Planar": 4, "Rigid": 0}
+
+
+def _layout(model: Any) -> _Layout:
+    """The layout of a model whose joints MuJoCo has (a ValueError for a planar joint or a
+    coordinate map, which MuJoCo's qpos cannot hold)."""
+    if model.has_coordinate_map:
+        raise ValueError("MuJoCo's coordinates: the robot has a coordinate map; MuJoCo's qpos holds one entry "
+                         "per hinge and slide joint of the tree")
+    free, spherical, iq = [], [], 0
+    for i, configuration in enumerate(model.configurations):
+        if configuration.name == "Planar":
+            name = dict(zip(model.multi_dof_first, model.multi_dof_names))[i]
+            raise ValueError(f"MuJoCo's coordinates: joint '{name}' is planar, which MuJoCo has no joint for "
+                             f"(hinge, slide, ball and free joints)")
+        if configuration.name == "FreeFlyer":
+            free.append((iq, i))
+        elif configuration.name == "Spherical":
+            spherical.append((iq, i))
+        iq += _CONFIGURATION_SIZE[configuration.name]
+    return _Layout(iq, len(model.configurations), free, spherical)
+
+
+def _rows(x: Any, name: str, size: int, like: Optional[np.ndarray] = None) -> np.ndarray:
+    """`x` as float array (size,) or (T, size), copied, with as many rows as `like`; a ValueError
+    naming it otherwise."""
+    a = np.array(x, dtype=float)
+    if like is None and (a.ndim not in (1, 2) or a.shape[-1] != size):
+        raise ValueError(f"{name}: expected shape ({size},) or (T, {size}), got {a.shape}")
+    if like is not None and a.shape != like.shape[:-1] + (size,):
+        raise ValueError(f"{name}: expected shape {like.shape[:-1] + (size,)}, got {a.shape}")
+    return a
+
+
+def _rotate(quat_wxyz: np.ndarray, x: np.ndarray, inverse: bool = False) -> np.ndarray:
+    """R x (R^T x when `inverse`) for the rotation R of the normalized quaternion (w, x, y, z),
+    row-wise: x + 2 w (u x x) + 2 u x (u x x) with u the vector part (of the conjugate for R^T)."""
+    q = quat_wxyz / np.linalg.norm(quat_wxyz, axis=-1, keepdims=True)
+    w, u = q[..., :1], -q[..., 1:] if inverse else q[..., 1:]
+    t = 2.0 * np.cross(u, x)
+    return x + w * t + np.cross(u, t)
+
+
+def from_mujoco_state(model: Any, qpos: Any, qvel: Any) -> tuple:
+    """(q, qd) of MuJoCo's (qpos, qvel): quaternions (w, x, y, z) become (x, y, z, w), and a
+    free joint's linear velocity in world axes R^T v_world (body axes)."""
+    layout = _layout(model)
+    qpos = _rows(qpos, "qpos", layout.nq)
+    qvel = _rows(qvel, "qvel", layout.nv, qpos)
+    q, qd = qpos.copy(), qvel.copy()
+    for iq, iv in layout.free:
+        q[..., iq + 3:iq + 7] = qpos[..., [iq + 4, iq + 5, iq + 6, iq + 3]]
+        qd[..., iv:iv + 3] = _rotate(qpos[..., iq + 3:iq + 7], qvel[..., iv:iv + 3], inverse=True)
+    for iq, _ in layout.spherical:
+        q[..., iq:iq + 4] = qpos[..., [iq + 1, iq + 2, iq + 3, iq]]
+    return q, qd
+
+
+def to_mujoco_state(model: Any, q: Any, qd: Any) -> tuple:
+    """(qpos, qvel) of robodyn's (q, qd), the inverse of from_mujoco_state."""
+    layout = _layout(model)
+    q = _rows(q, "q", layout.nq)
+    qd = _rows(qd, "qd", layout.nv, q)
+    qpos, qvel = q.copy(), qd.copy()
+    for iq, iv in layout.free:
+        qpos[..., iq + 3:iq + 7] = q[..., [iq + 6, iq + 3, iq + 4, iq + 5]]
+        qvel[..., iv:iv + 3] = _rotate(qpos[..., iq + 3:iq + 7], qd[..., iv:iv + 3])
+    for iq, _ in layout.spherical:
+        qpos[..., iq:iq + 4] = q[..., [iq + 3, iq, iq + 1, iq + 2]]
+    return qpos, qvel
+
+
+def from_mujoco_acceleration(model: Any, qpos: Any, qvel: Any, qacc: Any) -> np.ndarray:
+    """qdd of MuJoCo's qacc at (qpos, qvel): a free joint's a_world = d/dt v_world becomes
+    d/dt v_b = R^T a_world - omega x v_b (v_b = R^T v_world, omega its angular velocity)."""
+    layout = _layout(model)
+    qpos = _rows(qpos, "qpos", layout.nq)
+    qvel = _rows(qvel, "qvel", layout.nv, qpos)
+    qdd = _rows(qacc, "qacc", layout.nv, qpos)
+    for iq, iv in layout.free:
+        quat, omega = qpos[..., iq + 3:iq + 7], qvel[..., iv + 3:iv + 6]
+        v_b = _rotate(quat, qvel[..., iv:iv + 3], inverse=True)
+        qdd[..., iv:iv + 3] = _rotate(quat, qdd[..., iv:iv + 3], inverse=True) - np.cross(omega, v_b)
+    return qdd
+
+
+def to_mujoco_acceleration(model: Any, q: Any, qd: Any, qdd: Any) -> np.ndarray:
+    """qacc of robodyn's qdd at (q, qd), the inverse of from_mujoco_acceleration:
+    a_world = R (d/dt v_b + omega x v_b)."""
+    layout = _layout(model)
+    q = _rows(q, "q", layout.nq)
+    qd = _rows(qd, "qd", layout.nv, q)
+    qacc = _rows(qdd, "qdd", layout.nv, q)
+    for iq, iv in layout.free:
+        quat, v_b, omega = q[..., [iq + 6, iq + 3, iq + 4, iq + 5]], qd[..., iv:iv + 3], qd[..., iv + 3:iv + 6]
+        qacc[..., iv:iv + 3] = _rotate(quat, qacc[..., iv:iv + 3] + np.cross(omega, v_b))
+    return qacc
+
+
+def from_mujoco_force(model: Any, qpos: Any, qfrc: Any) -> np.ndarray:
+    """tau of a MuJoCo generalized force qfrc at qpos: a free joint's force in world axes becomes
+    R^T f (body axes), so that tau . qd = qfrc . qvel."""
+    layout = _layout(model)
+    qpos = _rows(qpos, "qpos", layout.nq)
+    tau = _rows(qfrc, "qfrc", layout.nv, qpos)
+    for iq, iv in layout.free:
+        tau[..., iv:iv + 3] = _rotate(qpos[..., iq + 3:iq + 7], tau[..., iv:iv + 3], inverse=True)
+    return tau
+
+
+def to_mujoco_force(model: Any, q: Any, tau: Any) -> np.ndarray:
+    """qfrc of robodyn's tau at q, the inverse of from_mujoco_force: f = R tau_linear."""
+    layout = _layout(model)
+    q = _rows(q, "q", layout.nq)
+    qfrc = _rows(tau, "tau", layout.nv, q)
+    for iq, iv in layout.free:
+        qfrc[..., iv:iv + 3] = _rotate(q[..., [iq + 6, iq + 3, iq + 4, iq + 5]], qfrc[..., iv:iv + 3])
+    return qfrc

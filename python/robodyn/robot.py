@@ -309,13 +309,54 @@ class Robot(System):
         """Loads an MJCF file, or MJCF text (a str starting with "<"), through MuJoCo's compiler
         (the `mujoco` package: pip install "robodyn[mujoco]"); robodyn.mjcf says how it maps.
 
-        q is MuJoCo's qpos (hinge and slide joints; ball and free joints are refused). gravity:
-        None takes the model's. With `friction`, damping becomes viscous and frictionloss
-        Coulomb friction. Armature becomes the motors' B_m, motor actuators give gear ratios and
-        effort limits. What robodyn does not model (other actuators, springs, tendons, ...) gives
-        a robodyn.ModelWarning each; `strict=True` refuses it with a ValueError instead.
+        Hinge and slide joints become revolute and prismatic joints, ball joints spherical and
+        free joints floating (free-flyer) ones, in MuJoCo's order: q and qd have MuJoCo's qpos and
+        qvel layout, one block per joint, and equal them for hinge and slide joints. A ball's or
+        free joint's block differs: robodyn's quaternions are (x, y, z, w), MuJoCo's (w, x, y, z),
+        and robodyn's free-flyer velocity is [v; omega] in body axes where MuJoCo's qvel has the
+        linear velocity in world axes (and qacc its rate, qfrc the force in world axes).
+        from_mujoco_state, to_mujoco_state, from_mujoco_acceleration, to_mujoco_acceleration,
+        from_mujoco_force and to_mujoco_force convert. A ball joint's range is ignored (robodyn's
+        spherical joints are unbounded) with a robodyn.ModelWarning. gravity: None takes the
+        model's. With `friction`, damping becomes viscous and frictionloss Coulomb friction.
+        Armature becomes the motors' B_m, motor actuators on hinge and slide joints give gear
+        ratios and effort limits. What robodyn does not model (other actuators, a free joint's
+        armature, springs, tendons, ...) gives a robodyn.ModelWarning each; `strict=True` refuses
+        it with a ValueError instead.
         """
         return _mjcf.load(cls, path_or_xml, gravity, friction, strict)
+
+    # ---- MuJoCo's coordinates ----
+
+    def from_mujoco_state(self, qpos: Any, qvel: Any) -> tuple:
+        """(q, qd) of MuJoCo's (qpos, qvel), rows (nq,)/(nv,) or (T, nq)/(T, nv), for a robot whose
+        joints MuJoCo has (from_mjcf's): quaternions (w, x, y, z) become (x, y, z, w) and a free
+        joint's linear velocity v_world becomes R^T v_world (body axes), R its rotation."""
+        return _mjcf.from_mujoco_state(self._model, qpos, qvel)
+
+    def to_mujoco_state(self, q: Any, qd: Any) -> tuple:
+        """(qpos, qvel) of (q, qd), the inverse of from_mujoco_state."""
+        return _mjcf.to_mujoco_state(self._model, q, qd)
+
+    def from_mujoco_acceleration(self, qpos: Any, qvel: Any, qacc: Any) -> np.ndarray:
+        """qdd of MuJoCo's qacc at (qpos, qvel): a free joint's linear part a_world = d/dt v_world
+        becomes d/dt v_b = R^T a_world - omega x v_b (docs/architecture.md, "MJCF: choices")."""
+        return _mjcf.from_mujoco_acceleration(self._model, qpos, qvel, qacc)
+
+    def to_mujoco_acceleration(self, q: Any, qd: Any, qdd: Any) -> np.ndarray:
+        """qacc of qdd at (q, qd), the inverse of from_mujoco_acceleration: a_world = R (d/dt v_b + omega x v_b)."""
+        return _mjcf.to_mujoco_acceleration(self._model, q, qd, qdd)
+
+    def from_mujoco_force(self, qpos: Any, qfrc: Any) -> np.ndarray:
+        """tau of a MuJoCo generalized force (qfrc_applied, qfrc_inverse, ...) at qpos: a free
+        joint's force in world axes f becomes R^T f, so that tau . qd = qfrc . qvel. MuJoCo's
+        qfrc_bias is not robodyn's nonlinear_effects where a free joint moves: that is
+        from_mujoco_force(qpos, qfrc_bias + M qacc_0) with qacc_0 = to_mujoco_acceleration(q, qd, 0)."""
+        return _mjcf.from_mujoco_force(self._model, qpos, qfrc)
+
+    def to_mujoco_force(self, q: Any, tau: Any) -> np.ndarray:
+        """qfrc of tau at q, the inverse of from_mujoco_force (e.g. for MuJoCo's qfrc_applied)."""
+        return _mjcf.to_mujoco_force(self._model, q, tau)
 
     @classmethod
     def from_dh(cls, rows: Sequence[dict], convention: str = "standard",

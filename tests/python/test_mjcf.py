@@ -8,7 +8,8 @@ constraint), and the placements of every body and site MuJoCo's xpos/xmat, to 1e
 hand-written MJCF (hinge and slide joints, several joints per body, anchors off the body origin,
 ref != 0, rotated bodies, defaults, frames, armature, damping, motors with gears), URDFs of
 example-robot-data compiled by MuJoCo, and the MJCF files MuJoCo saves of them. Then the mapping
-read back, the refusals and warnings, and a fuzz of random and broken MJCF texts.
+read back, the refusals and warnings, and a fuzz of random and broken MJCF texts, free and ball
+joints included (their oracle: tests/python/test_mjcf_floating.py).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from hypothesis import strategies as st
 import mujoco
 import robodyn as rd
 from conftest import example_robots_dir
+from test_mjcf_floating import random_qpos, velocity_map
 
 TOL = 1e-9
 CAMPAIGN = int(os.environ.get("ROBODYN_FUZZ_EXAMPLES", "0"))
@@ -385,16 +387,6 @@ def test_file_with_include(tmp_path, assert_close):
 
 
 # ---- refusals ----
-@pytest.mark.parametrize("joint", ['<joint name="j" type="ball"/>', '<joint name="j" type="free"/>',
-                                   '<freejoint name="j"/>'])
-def test_multi_dof_joints_are_refused(joint):
-    kind = "ball" if "ball" in joint else "free"
-    xml = f'<mujoco><worldbody><body>{joint}<geom size="0.1"/></body></worldbody></mujoco>'
-    with pytest.raises(ValueError, match=rf"joint 'j' is a {kind} joint: floating bases and multi-dof joints are "
-                                         rf"not supported yet"):
-        rd.Robot.from_mjcf(xml)
-
-
 @pytest.mark.parametrize("text, words", [
     ("<mujoco><worldbody>", "XML"),
     ("<mujoco><worldbody><bodyy/></worldbody></mujoco>", "bodyy"),
@@ -527,7 +519,7 @@ def triple(draw) -> str:
 
 @st.composite
 def joint_xml(draw, name: str) -> str:
-    kind = draw(st.sampled_from(["hinge"] * 6 + ["slide"] * 4 + ["ball", "free"]))
+    kind = draw(st.sampled_from(["hinge"] * 6 + ["slide"] * 4 + ["ball", "free"] * 2))
     attrs = {"name": name, "type": kind, "axis": triple(draw), "pos": triple(draw)}
     for key, values in (("ref", number), ("armature", st.sampled_from(["0", "0.01", "0.3"])),
                         ("damping", st.sampled_from(["0", "0.2"])), ("frictionloss", st.sampled_from(["0", "0.1"])),
@@ -555,8 +547,9 @@ def mass_xml(draw) -> str:
 
 @st.composite
 def mjcf_texts(draw) -> str:
-    """A random tree of bodies with 0-3 joints each, masses from inertials or geoms, actuators,
-    and possibly one attribute value replaced by a bad one."""
+    """A random tree of bodies with 0-3 joints each (hinge, slide, ball, free: MuJoCo refuses a free
+    joint below the world, a rotation after a ball, more than 6 dofs in a body), masses from
+    inertials or geoms, actuators, and possibly one attribute value replaced by a bad one."""
     n = draw(st.integers(1, 5))
     parent = [draw(st.integers(0, k)) for k in range(n)]  # body k + 1 hangs from body parent[k] (0: world)
     joints, bodies = [], []
@@ -608,12 +601,15 @@ def check_text(text: str) -> None:
         assert not text.lstrip().startswith("<") or re.match(r"(joints?|body|site|actuator) '|gravity", message), \
             message
         return
+    m.dof_armature[m.jnt_type[m.dof_jntid] == mujoco.mjtJoint.mjJNT_FREE] = 0.0  # robodyn warns, ignores it
     oracle = MuJoCo(m)
-    for q, _, _ in samples(m, seed=0, count=1):
-        M = oracle.mass_matrix(q)
-        assert np.linalg.norm(robot.mass_matrix(q) - M) <= TOL * max(1.0, np.linalg.norm(M))
-        g = oracle.gravity_torque(q)
-        assert np.linalg.norm(robot.gravity_torque(q) - g) <= TOL * max(1.0, np.linalg.norm(g))
+    qpos = random_qpos(m, np.random.default_rng(0))
+    q, _ = robot.from_mujoco_state(qpos, np.zeros(m.nv))
+    P = velocity_map(robot, q)  # qvel = P qd: M = P^T M_mujoco P, g = P^T g_mujoco
+    M = P.T @ oracle.mass_matrix(qpos) @ P
+    assert np.linalg.norm(robot.mass_matrix(q) - M) <= TOL * max(1.0, np.linalg.norm(M))
+    g = P.T @ oracle.gravity_torque(qpos)
+    assert np.linalg.norm(robot.gravity_torque(q) - g) <= TOL * max(1.0, np.linalg.norm(g))
 
 
 @given(mjcf_texts())
