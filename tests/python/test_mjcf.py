@@ -518,8 +518,8 @@ def triple(draw) -> str:
 
 
 @st.composite
-def joint_xml(draw, name: str) -> str:
-    kind = draw(st.sampled_from(["hinge"] * 6 + ["slide"] * 4 + ["ball", "free"] * 2))
+def joint_xml(draw, name: str, kind: str = "") -> str:
+    kind = kind or draw(st.sampled_from(["hinge"] * 6 + ["slide"] * 4 + ["ball", "free"]))
     attrs = {"name": name, "type": kind, "axis": triple(draw), "pos": triple(draw)}
     for key, values in (("ref", number), ("armature", st.sampled_from(["0", "0.01", "0.3"])),
                         ("damping", st.sampled_from(["0", "0.2"])), ("frictionloss", st.sampled_from(["0", "0.1"])),
@@ -555,8 +555,13 @@ def mjcf_texts(draw) -> str:
     joints, bodies = [], []
     for k in range(n):
         names = [f"j{k}_{i}" for i in range(draw(st.sampled_from([0, 1, 1, 2, 3])))]
+        kinds = [""] * len(names)
+        if names and draw(st.booleans()):
+            kinds[-1] = "ball"  # last: MuJoCo lets only slides follow a ball
+        if parent[k] == 0 and draw(st.integers(0, 2)) == 0:
+            names, kinds = [f"j{k}_0"], ["free"]  # alone, in a body on the world, as MuJoCo demands
         joints += names
-        bodies.append("".join(draw(joint_xml(name)) for name in names) + draw(mass_xml()))
+        bodies.append("".join(draw(joint_xml(name, kind)) for name, kind in zip(names, kinds)) + draw(mass_xml()))
 
     def body(k: int) -> str:
         children = "".join(body(c + 1) for c in range(n) if parent[c] == k)

@@ -225,7 +225,7 @@ class MuJoCo:
 
 def velocity_map(robot: rd.Robot, q: np.ndarray) -> np.ndarray:
     """P with qvel = P qd at q, column by column through to_mujoco_state."""
-    return np.column_stack([robot.to_mujoco_state(q, e)[1] for e in np.eye(robot.nv)])
+    return np.array([robot.to_mujoco_state(q, e)[1] for e in np.eye(robot.nv)]).reshape(robot.nv, robot.nv).T
 
 
 def states(m: mujoco.MjModel, seed: int, count: int = 5):
