@@ -11,6 +11,7 @@ from typing import Any, Callable, NamedTuple, Optional, Sequence
 
 import numpy as np
 
+from . import _arrays
 from .errors import ModelWarning
 
 _INSTALL = 'Robot.from_mjcf needs the mujoco package: pip install "robodyn[mujoco]"'
@@ -492,14 +493,22 @@ def _layout(model: Any) -> _Layout:
 
 
 def _rows(x: Any, name: str, size: int, like: Optional[np.ndarray] = None) -> np.ndarray:
-    """`x` as float array (size,) or (T, size), copied, with as many rows as `like`; a ValueError
-    naming it otherwise."""
-    a = np.array(x, dtype=float)
-    if like is None and (a.ndim not in (1, 2) or a.shape[-1] != size):
-        raise ValueError(f"{name}: expected shape ({size},) or (T, {size}), got {a.shape}")
-    if like is not None and a.shape != like.shape[:-1] + (size,):
-        raise ValueError(f"{name}: expected shape {like.shape[:-1] + (size,)}, got {a.shape}")
+    """`x` as a real, finite float array (size,) or (T, size), copied, with as many rows as `like`;
+    a ValueError naming it otherwise."""
+    a = _arrays.samples(x, name, size).copy()
+    if like is not None and a.shape[:-1] != like.shape[:-1]:
+        raise ValueError(f"{name} has shape {a.shape}, expected {like.shape[:-1] + (size,)}")
     return a
+
+
+def _unit_quaternions(qpos: np.ndarray, layout: _Layout) -> None:
+    """MuJoCo's quaternions in qpos normalized in place, as MuJoCo's kinematics normalizes them; a
+    ValueError for a zero one."""
+    for iq in [iq + 3 for iq, _ in layout.free] + [iq for iq, _ in layout.spherical]:
+        norm = np.linalg.norm(qpos[..., iq:iq + 4], axis=-1, keepdims=True)
+        if np.any(norm == 0.0):
+            raise ValueError(f"qpos: the quaternion qpos[..., {iq}:{iq + 4}] is zero, expected a rotation")
+        qpos[..., iq:iq + 4] /= norm
 
 
 def _rotate(quat_wxyz: np.ndarray, x: np.ndarray, inverse: bool = False) -> np.ndarray:
@@ -512,11 +521,13 @@ def _rotate(quat_wxyz: np.ndarray, x: np.ndarray, inverse: bool = False) -> np.n
 
 
 def from_mujoco_state(model: Any, qpos: Any, qvel: Any) -> tuple:
-    """(q, qd) of MuJoCo's (qpos, qvel): quaternions (w, x, y, z) become (x, y, z, w), and a
-    free joint's linear velocity in world axes R^T v_world (body axes)."""
+    """(q, qd) of MuJoCo's (qpos, qvel): quaternions (w, x, y, z) become (x, y, z, w), normalized
+    as MuJoCo's kinematics normalizes them, and a free joint's linear velocity in world axes
+    R^T v_world (body axes)."""
     layout = _layout(model)
     qpos = _rows(qpos, "qpos", layout.nq)
     qvel = _rows(qvel, "qvel", layout.nv, qpos)
+    _unit_quaternions(qpos, layout)
     q, qd = qpos.copy(), qvel.copy()
     for iq, iv in layout.free:
         q[..., iq + 3:iq + 7] = qpos[..., [iq + 4, iq + 5, iq + 6, iq + 3]]

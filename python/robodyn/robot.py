@@ -330,8 +330,9 @@ class Robot(System):
 
     def from_mujoco_state(self, qpos: Any, qvel: Any) -> tuple:
         """(q, qd) of MuJoCo's (qpos, qvel), rows (nq,)/(nv,) or (T, nq)/(T, nv), for a robot whose
-        joints MuJoCo has (from_mjcf's): quaternions (w, x, y, z) become (x, y, z, w) and a free
-        joint's linear velocity v_world becomes R^T v_world (body axes), R its rotation."""
+        joints MuJoCo has (from_mjcf's): quaternions (w, x, y, z) become (x, y, z, w), normalized
+        (MuJoCo normalizes them too), and a free joint's linear velocity v_world becomes
+        R^T v_world (body axes), R its rotation."""
         return _mjcf.from_mujoco_state(self._model, qpos, qvel)
 
     def to_mujoco_state(self, q: Any, qd: Any) -> tuple:

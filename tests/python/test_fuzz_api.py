@@ -91,6 +91,12 @@ CALLS = {
     "regressor_derivatives": (lambda *a: ROBOT.regressor_derivatives(*a, friction="viscous,coulomb", motors=True),
                               [("q", N), ("qd", N), ("qdd", N)]),
     "forward_dynamics": (ROBOT.forward_dynamics, [("q", N), ("qd", N), ("tau", N)]),
+    "from_mujoco_state": (ROBOT.from_mujoco_state, [("qpos", N), ("qvel", N)]),
+    "to_mujoco_state": (ROBOT.to_mujoco_state, [("q", N), ("qd", N)]),
+    "from_mujoco_acceleration": (ROBOT.from_mujoco_acceleration, [("qpos", N), ("qvel", N), ("qacc", N)]),
+    "to_mujoco_acceleration": (ROBOT.to_mujoco_acceleration, [("q", N), ("qd", N), ("qdd", N)]),
+    "from_mujoco_force": (ROBOT.from_mujoco_force, [("qpos", N), ("qfrc", N)]),
+    "to_mujoco_force": (ROBOT.to_mujoco_force, [("q", N), ("tau", N)]),
     "forward_dynamics_cholesky": (lambda *a: ROBOT.forward_dynamics(*a, method="cholesky"),
                                   [("q", N), ("qd", N), ("tau", N)]),
     "inverse_dynamics_fext": (lambda q, qd, qdd, w: ROBOT.inverse_dynamics(q, qd, qdd, f_ext={"tool": w},
@@ -156,7 +162,7 @@ SINGLE_ONLY = {"elastic_equilibrium_theta", "elastic_equilibrium_tau"}  # (N,) o
 
 # Robot members that take no array inputs, or are covered by the tests below this table
 NOT_FUZZED_HERE = {
-    "add_body", "add_frame", "from_urdf", "from_dh", "set_motors", "set_transmission", "set_friction",
+    "add_body", "add_frame", "from_urdf", "from_dh", "set_motors", "set_transmission", "set_friction", "nq", "nv",
     "with_rotor_bodies", "coordinate_change", "inertial_parameters", "friction", "name", "dof", "joint_names",
     "body_names", "frame_names", "joint_types", "gravity", "limits", "masses", "total_mass", "end_effector",
     "transmission", "rotor_inertia", "reflected_inertia", "from_mjcf", "to_urdf", "coordinate_map",

@@ -332,6 +332,9 @@ def test_free_joint_velocity_in_world_and_body_axes(assert_close):
     c = np.sqrt(0.5)
     q, qd = robot.from_mujoco_state([1, 2, 3, c, 0, 0, c], [1, 0, 0, 0.1, 0.2, 0.3])
     assert_close("mjcf floating free q", q, [1, 2, 3, 0, 0, c, c], 1e-15)
+    q2, qd2 = robot.from_mujoco_state([1, 2, 3, 2 * c, 0, 0, 2 * c], [1, 0, 0, 0.1, 0.2, 0.3])  # MuJoCo normalizes
+    assert_close("mjcf floating free q", q2, q, 1e-15)
+    assert_close("mjcf floating free qd", qd2, qd, 1e-15)
     assert_close("mjcf floating free qd", qd, [0, -1, 0, 0.1, 0.2, 0.3], 1e-15)
     assert_close("mjcf floating free force", robot.from_mujoco_force([1, 2, 3, c, 0, 0, c], [0, 2, 0, 1, 1, 1]),
                  [2, 0, 0, 1, 1, 1], 1e-15)
@@ -425,10 +428,16 @@ def test_free_joint_below_the_world_is_mujocos_refusal():
 
 def test_conversions_refuse_bad_input():
     robot, _ = load(HUMANOID)
-    with pytest.raises(ValueError, match=rf"qpos: expected shape \({robot.nq},\) or \(T, {robot.nq}\), got \(3,\)"):
+    with pytest.raises(ValueError, match=rf"qpos has shape \(3,\), expected \({robot.nq},\) or \(T, {robot.nq}\)"):
         robot.from_mujoco_state(np.zeros(3), np.zeros(robot.nv))
-    with pytest.raises(ValueError, match=rf"qvel: expected shape \(2, {robot.nv}\), got \({robot.nv},\)"):
+    with pytest.raises(ValueError, match=rf"qvel has shape \({robot.nv},\), expected \(2, {robot.nv}\)"):
         robot.from_mujoco_state(np.zeros((2, robot.nq)), np.zeros(robot.nv))
+    qpos = compiled(HUMANOID).qpos0.copy()
+    qpos[3:7] = 0.0
+    with pytest.raises(ValueError, match=r"qpos: the quaternion qpos\[\.\.\., 3:7\] is zero"):
+        robot.from_mujoco_state(qpos, np.zeros(robot.nv))
+    with pytest.raises(ValueError, match=r"qvel must be finite, got nan at qvel\[4\]"):
+        robot.from_mujoco_state(compiled(HUMANOID).qpos0, np.r_[np.zeros(4), np.nan, np.zeros(robot.nv - 5)])
     planar = rd.Robot()
     planar.add_body("slab", "base", joint="planar", mass=1.0, inertia=np.eye(3), joint_name="floor")
     with pytest.raises(ValueError, match="joint 'floor' is planar, which MuJoCo has no joint for"):
