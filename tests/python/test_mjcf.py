@@ -28,7 +28,7 @@ from hypothesis import strategies as st
 import mujoco
 import robodyn as rd
 from conftest import example_robots_dir
-from test_mjcf_floating import random_qpos, velocity_map
+from test_mjcf_floating import random_qpos, velocity_map, without_ignored_armature
 
 TOL = 1e-9
 CAMPAIGN = int(os.environ.get("ROBODYN_FUZZ_EXAMPLES", "0"))
@@ -606,8 +606,7 @@ def check_text(text: str) -> None:
         assert not text.lstrip().startswith("<") or re.match(r"(joints?|body|site|actuator) '|gravity", message), \
             message
         return
-    m.dof_armature[m.jnt_type[m.dof_jntid] == mujoco.mjtJoint.mjJNT_FREE] = 0.0  # robodyn warns, ignores it
-    oracle = MuJoCo(m)
+    oracle = MuJoCo(without_ignored_armature(m))  # robodyn warns about it
     qpos = random_qpos(m, np.random.default_rng(0))
     q, _ = robot.from_mujoco_state(qpos, np.zeros(m.nv))
     P = velocity_map(robot, q)  # qvel = P qd: M = P^T M_mujoco P, g = P^T g_mujoco

@@ -166,8 +166,8 @@ def load(source) -> tuple:
 
 def compiled(source) -> mujoco.MjModel:
     """MuJoCo's model, without what robodyn does not model (constraints, springs, fluid forces,
-    gravity compensation, actuators other than motors, which apply no force at ctrl = 0, a free
-    joint's armature), as robodyn's warnings say."""
+    gravity compensation, actuators other than motors, which apply no force at ctrl = 0, the
+    armature of free joints and of actuators on ball and free joints), as robodyn's warnings say."""
     if isinstance(source, Path):
         m = mujoco.MjModel.from_xml_path(str(source))
     else:
@@ -176,8 +176,18 @@ def compiled(source) -> mujoco.MjModel:
     m.opt.disableflags |= off.mjDSBL_CONSTRAINT | off.mjDSBL_SPRING | off.mjDSBL_ACTUATION
     m.opt.density = m.opt.viscosity = 0.0
     m.body_gravcomp[:] = 0.0
-    m.dof_armature[m.jnt_type[m.dof_jntid] == FREE] = 0.0
     m.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+    return without_ignored_armature(m)
+
+
+def without_ignored_armature(m: mujoco.MjModel) -> mujoco.MjModel:
+    """MuJoCo's model without the armature and damping robodyn ignores with a warning: that of free
+    joints and of actuators on ball and free joints."""
+    m.dof_armature[m.jnt_type[m.dof_jntid] == FREE] = 0.0
+    on_joint = m.actuator_trntype == int(mujoco.mjtTrn.mjTRN_JOINT)
+    multi_dof = on_joint & np.isin(m.jnt_type[np.where(on_joint, m.actuator_trnid[:, 0], 0)], [int(FREE), int(BALL)])
+    m.actuator_armature[multi_dof] = 0.0
+    m.actuator_damping[multi_dof] = 0.0
     return m
 
 
