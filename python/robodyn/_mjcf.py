@@ -121,7 +121,7 @@ def _mj_names(mujoco: Any, m: Any, kind: Any, count: int, stem: str, taken: set)
 
 def _suffixes(mujoco: Any, m: Any, j: int) -> tuple:
     """The suffixes robodyn appends to the names of a free or ball joint's sub-bodies and
-    coordinates (docs/math.md, "Multi-dof joints"); none for a hinge or slide."""
+    coordinates (docs/math.md §1.6); none for a hinge or slide."""
     return {int(mujoco.mjtJoint.mjJNT_FREE): _FREE_SUFFIXES,
             int(mujoco.mjtJoint.mjJNT_BALL): _BALL_SUFFIXES}.get(int(m.jnt_type[j]), ())
 
