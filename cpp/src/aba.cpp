@@ -21,6 +21,7 @@ void articulated_body(const Model& model, DataTpl<S>& data, const Eigen::Ref<con
                       const Eigen::Ref<const VectorX<S>>& qd, const Eigen::Ref<const VectorX<S>>& tau,
                       const VectorX<S>* tau_f, const ExternalForces* fext, int n) {
   using detail::all_positive;
+  const bool multi_dof = model.has_multi_dof_joints();
   // pass 1: placements, joint axes s_i, velocities, velocity-product accelerations, rigid-body
   // inertias and bias forces, all in base coordinates
   for (int i = 0; i < n; ++i) {
@@ -31,7 +32,7 @@ void articulated_body(const Model& model, DataTpl<S>& data, const Eigen::Ref<con
     Vector6<S>& v = data.v[i];
     v = p < 0 ? vJ : Vector6<S>(data.v[p] + vJ);
     data.c_bias[i] = cross_motion(v, vJ);
-    if (detail::ends_multi_dof(model, i))
+    if (multi_dof && detail::ends_multi_dof(model, i))
       data.c_bias[i] += detail::motion_in_base(data, i, detail::multi_dof_bias(model, i, qd.data(), qd.data()));
     const InertiaTpl<S> Y = model.I[i].transformed_by_transpose(TransformTpl<S>{data.oR[i].transpose(), data.op[i]});
     data.IA[i] = Y.matrix();

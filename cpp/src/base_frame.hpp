@@ -46,13 +46,14 @@ inline Vector6<S> multi_dof_acceleration(const Model& model, const DataTpl<S>& d
 /// spatial acceleration about the base origin (data.v, data.a).
 template <typename S>
 inline void velocity_pass(const Model& model, DataTpl<S>& data, const TreeStateTpl<S>& s) {
+  const bool multi_dof = model.has_multi_dof_joints();
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i], iv = data.idx_v[i];
     base_frame(model, data, i, joint_transform(model, data, i, s.q));
     data.v[i] = (p < 0 ? Vector6<S>::Zero() : data.v[p]) + data.s0[i] * s.qd[iv];
     data.sdot0[i] = cross_motion(data.v[i], data.s0[i]);
     data.a[i] = (p < 0 ? Vector6<S>::Zero() : data.a[p]) + data.sdot0[i] * s.qd[iv];
-    if (ends_multi_dof(model, i)) {
+    if (multi_dof && ends_multi_dof(model, i)) {
       multi_dof_axis_rates(model, data, i);
       const int jp = joint_parent(model, i);
       const Vector6<S> a_jp = jp < 0 ? Vector6<S>::Zero() : data.a[jp];

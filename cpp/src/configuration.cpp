@@ -38,7 +38,7 @@ int detail::configuration_offset(const Model& model, int k) {
   return model.multi_dof_first[k] + k;
 }
 
-void detail::check_configuration(const Model& model, const Eigen::Ref<const VectorXd>& q) {
+void detail::check_multi_dof_configuration(const Model& model, const Eigen::Ref<const VectorXd>& q) {
   if (q.size() != model.nq())
     throw std::invalid_argument("q has size " + std::to_string(q.size()) + ", expected nq = " +
                                 std::to_string(model.nq()) +

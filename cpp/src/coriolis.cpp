@@ -40,6 +40,7 @@ Vector6<S> body_coriolis_times(const Vector6<S>& v, const Inertia& I, const Vect
 template <typename S>
 void tree_coriolis_matrix(const Model& model, DataTpl<S>& data, const detail::TreeStateTpl<S>& s, MatrixX<S>& C) {
   const int n = model.nbodies();
+  const bool multi_dof = model.has_multi_dof_joints();
   // forward pass in base coordinates: S_i, v_i, dS_i/dt = v_i x S_i, I_i and B_i
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
@@ -47,7 +48,7 @@ void tree_coriolis_matrix(const Model& model, DataTpl<S>& data, const detail::Tr
     const Vector6<S>& S_i = data.s0[i];
     data.v[i] = (p < 0 ? Vector6<S>::Zero() : data.v[p]) + S_i * s.qd[data.idx_v[i]];
     data.sdot0[i] = cross_motion(data.v[i], S_i);
-    if (detail::ends_multi_dof(model, i)) detail::multi_dof_axis_rates(model, data, i);
+    if (multi_dof && detail::ends_multi_dof(model, i)) detail::multi_dof_axis_rates(model, data, i);
     data.Ic0[i] =
         model.I[i].transformed_by_transpose(TransformTpl<S>{data.oR[i].transpose(), data.op[i]}).matrix();
     data.Bc0[i] = body_coriolis(data.v[i], data.Ic0[i]);
@@ -76,6 +77,7 @@ void tree_coriolis_matrix(const Model& model, DataTpl<S>& data, const detail::Tr
 template <typename S>
 void tree_coriolis_times(const Model& model, DataTpl<S>& data, const detail::TreeStateTpl<S>& s, VectorX<S>& tau) {
   const int n = model.nbodies();
+  const bool multi_dof = model.has_multi_dof_joints();
   // forward pass: v_i, v_r,i = J_i qd_r, a_r,i = Jdot_i qd_r, f_i = I_i a_r,i + B_i v_r,i
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
@@ -89,7 +91,7 @@ void tree_coriolis_times(const Model& model, DataTpl<S>& data, const detail::Tre
     Vector6<S> vJ_r = Vector6<S>::Zero();
     vJ_r[k] = s.qdd[iv];
     a_r += cross_motion(v, vJ_r);
-    if (detail::ends_multi_dof(model, i)) a_r += detail::multi_dof_bias(model, i, s.qd, s.qdd);
+    if (multi_dof && detail::ends_multi_dof(model, i)) a_r += detail::multi_dof_bias(model, i, s.qd, s.qdd);
     v_r += vJ_r;
     data.f[i] = model.I[i] * a_r + body_coriolis_times(v, model.I[i], v_r);
   }

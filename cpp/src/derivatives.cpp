@@ -49,29 +49,34 @@ void tree_derivatives(const Model& model, DataTpl<S>& data, const detail::TreeSt
   const int n = model.nbodies();
   const bool moving = s.qd != nullptr;
   const Vector6<S> a0 = with_gravity ? detail::base_acceleration<S>(model) : Vector6<S>::Zero();
+  const bool multi_dof = model.has_multi_dof_joints();
   // forward pass: S_i, v_i, a_i, dv_i, da_i, body inertias I_i, forces f_i and B_i
   for (int i = 0; i < n; ++i) {
-    const int p = model.parent[i], jp = model.configuration[i] == JointConfiguration::Scalar
-                                           ? p : model.parent[detail::joint_first_body(model, i)];
-    const int iv = data.idx_v[i];
+    const int p = model.parent[i], iv = data.idx_v[i];
+    const int jp = multi_dof ? model.parent[detail::joint_first_body(model, i)] : p;  // the joint's parent
     detail::base_frame(model, data, i, detail::joint_transform(model, data, i, s.q));
     const Vector6<S>& S_i = data.s0[i];
-    const Vector6<S> v_jp = jp < 0 ? Vector6<S>::Zero() : data.v[jp];
-    const Vector6<S> a_jp = jp < 0 ? a0 : data.a[jp];
+    const Vector6<S> v_p = jp < 0 ? Vector6<S>::Zero() : data.v[jp];
+    const Vector6<S> a_p = jp < 0 ? a0 : data.a[jp];
     Vector6<S> &v = data.v[i], &a = data.a[i], &dv = data.dv_dq[i];
-    dv = cross_motion(v_jp, S_i);
-    data.da_dq[i] = cross_motion(a_jp, S_i) + cross_motion(v_jp, dv);
-    data.sdot0[i] = dv;  // dS_i/dt = v_i x S_i = v_p x S_i
-    v = p < 0 ? Vector6<S>::Zero() : data.v[p];
-    a = p < 0 ? a0 : data.a[p];
+    dv = cross_motion(v_p, S_i);
+    data.da_dq[i] = cross_motion(a_p, S_i) + cross_motion(v_p, dv);
+    if (jp == p) {
+      v = v_p;
+      a = a_p;
+    } else {  // a later sub-body of a multi-dof joint: the chain's velocity
+      v = data.v[p];
+      a = data.a[p];
+    }
     if (moving) {
       v += S_i * s.qd[iv];
-      a += dv * s.qd[iv];
+      a += dv * s.qd[iv];  // dS_i/dt qd_i, dS_i/dt = v_i x S_i = v_p x S_i
     }
     if (s.qdd) a += S_i * s.qdd[iv];
-    if (moving && detail::ends_multi_dof(model, i)) {
+    if (multi_dof) data.sdot0[i] = dv;
+    if (multi_dof && moving && detail::ends_multi_dof(model, i)) {
       detail::multi_dof_axis_rates(model, data, i);
-      a = detail::multi_dof_acceleration(model, data, i, a_jp, s.qd, s.qdd);
+      a = detail::multi_dof_acceleration(model, data, i, a_p, s.qd, s.qdd);
     }
     const InertiaTpl<S>& I = data.Ic[i] = inertia[i].transformed_by_transpose(TransformTpl<S>{data.oR[i].transpose(), data.op[i]});
     data.f[i] = I * a;
@@ -84,6 +89,10 @@ void tree_derivatives(const Model& model, DataTpl<S>& data, const detail::TreeSt
   // rows of the joints before i
   dq.setZero();  // entries of joints on different branches stay zero
   if (dqd) dqd->setZero();
+  // dS_j/dt + dv_j: 2 dv_j for a 1-dof joint
+  auto velocity_column = [&](int j) {
+    return multi_dof ? Vector6<S>(data.sdot0[j] + data.dv_dq[j]) : Vector6<S>(2.0 * data.dv_dq[j]);
+  };
   for (int i = n - 1; i >= 0; --i) {
     const int p = model.parent[i], iv = data.idx_v[i];
     const Vector6<S>& S_i = data.s0[i];
@@ -94,19 +103,20 @@ void tree_derivatives(const Model& model, DataTpl<S>& data, const detail::TreeSt
     if (moving) dF.noalias() += data.Bc0[i] * data.dv_dq[i];
     Vector6<S> dFd;
     if (dqd) {
-      dFd = Ic * Vector6<S>(data.sdot0[i] + data.dv_dq[i]);
+      dFd = Ic * velocity_column(i);
       dFd.noalias() += data.Bc0[i] * S_i;
     }
     dq(iv, iv) = IS.dot(data.da_dq[i]) + BS.dot(data.dv_dq[i]);
-    if (dqd) (*dqd)(iv, iv) = IS.dot(data.sdot0[i] + data.dv_dq[i]) + BS.dot(S_i);
-    const int first = detail::joint_first_body(model, i);  // j >= first: S_j turns with S_i
-    const Vector6<S> turned = first < i ? Vector6<S>(dF - cross_force(S_i, data.f[i])) : Vector6<S>::Zero();
+    if (dqd) (*dqd)(iv, iv) = IS.dot(velocity_column(i)) + BS.dot(S_i);
+    // the sub-bodies j >= first of i's joint: S_j turns with S_i
+    const int first = multi_dof ? detail::joint_first_body(model, i) : i;
+    const Vector6<S> turned = first < i ? Vector6<S>(dF - cross_force(S_i, data.f[i])) : dF;
     for (int j = p; j >= 0; j = model.parent[j]) {
       const int jv = data.idx_v[j];
       dq(iv, jv) = IS.dot(data.da_dq[j]) + BS.dot(data.dv_dq[j]);
       dq(jv, iv) = data.s0[j].dot(j >= first ? turned : dF);
       if (!dqd) continue;
-      (*dqd)(iv, jv) = IS.dot(data.sdot0[j] + data.dv_dq[j]) + BS.dot(data.s0[j]);
+      (*dqd)(iv, jv) = IS.dot(velocity_column(j)) + BS.dot(data.s0[j]);
       (*dqd)(jv, iv) = data.s0[j].dot(dFd);
     }
     if (p < 0) continue;

@@ -101,23 +101,30 @@ inline TransformTpl<S> multi_dof_transform(const Model& model, int i, const S* q
   return X;
 }
 
-/// ^i X_parent(i) at the tree configuration q (all of it): by the body's coordinate, by its joint's
-/// configuration (a multi-dof joint's first sub-body), or fixed (the later sub-bodies).
+/// ^i X_parent(i) of a multi-dof joint's sub-body i at the tree configuration q: placed by the
+/// joint's configuration (its first sub-body), or fixed (the later ones). Out of line: the 1-dof
+/// joints' loops stay as small as without multi-dof joints.
+template <typename S>
+ROBODYN_OUT_OF_LINE TransformTpl<S> sub_body_transform(const Model& model, const DataTpl<S>& data, int i, const S* q) {
+  if (model.configuration[i] == JointConfiguration::Rigid)
+    return TransformTpl<S>{model.X_tree[i].E.template cast<S>(), model.X_tree[i].r.template cast<S>()};
+  return multi_dof_transform(model, i, q + data.idx_q[i]);
+}
+
+/// ^i X_parent(i) at the tree configuration q (all of it): by the body's coordinate, or as a
+/// multi-dof joint's sub-body.
 template <typename S>
 inline TransformTpl<S> joint_transform(const Model& model, const DataTpl<S>& data, int i, const S* q) {
-  const JointConfiguration c = model.configuration[i];
-  if (c == JointConfiguration::Scalar) return joint_transform(model, i, q[data.idx_q[i]]);
-  if (c == JointConfiguration::Rigid) return TransformTpl<S>{model.X_tree[i].E.template cast<S>(),
-                                                             model.X_tree[i].r.template cast<S>()};
-  return multi_dof_transform(model, i, q + data.idx_q[i]);
+  if (model.configuration[i] != JointConfiguration::Scalar) return sub_body_transform(model, data, i, q);
+  return joint_transform(model, i, q[data.idx_q[i]]);
 }
 
 /// ^i X_parent(i) at the tree configuration q, a revolute joint's from the sine and cosine that
 /// joint_sin_cos left in data.sin_q and data.cos_q.
 template <typename S>
 inline TransformTpl<S> joint_transform_at(const Model& model, const DataTpl<S>& data, int i, const S* q) {
+  if (model.configuration[i] != JointConfiguration::Scalar) return sub_body_transform(model, data, i, q);
   const int iq = data.idx_q[i];
-  if (model.configuration[i] != JointConfiguration::Scalar) return joint_transform(model, data, i, q);
   return model.joint_type[i] == JointType::Prismatic ? slid_along_z(model.X_tree[i], q[iq])
                                                       : turned_about_z(model.X_tree[i], data.cos_q[iq], data.sin_q[iq]);
 }

@@ -68,6 +68,7 @@ void tree_regressor(const Model& model, DataTpl<S>& data, const detail::TreeStat
                     MatrixX<S>& Y) {
   const int n = model.nbodies();
   const Vector6<S> a0 = with_gravity ? detail::base_acceleration<S>(model) : Vector6<S>::Zero();
+  const bool multi_dof = model.has_multi_dof_joints();
   Y.setZero();  // a body moves only the joints on its path to the base
   for (int i = 0; i < n; ++i) {
     // forward pass: v_i and a_i as in RNEA, and the body frames in the base
@@ -80,7 +81,7 @@ void tree_regressor(const Model& model, DataTpl<S>& data, const detail::TreeStat
     vJ[k] = s.qd[iv];
     data.a[i] += cross_motion(data.v[i], vJ);
     data.v[i] += vJ;
-    if (detail::ends_multi_dof(model, i)) data.a[i] += detail::multi_dof_bias(model, i, s.qd, s.qd);
+    if (multi_dof && detail::ends_multi_dof(model, i)) data.a[i] += detail::multi_dof_bias(model, i, s.qd, s.qd);
     data.a[i][k] += s.qdd[iv];
     detail::base_frame(model, data, i, X);
   }

@@ -38,7 +38,10 @@ namespace detail {
 
 /// Throws std::invalid_argument unless q has the model's nq entries, each quaternion and planar
 /// (cos, sin) pair of unit norm within kUnitTolerance.
-void check_configuration(const Model& model, const Eigen::Ref<const VectorXd>& q);
+void check_multi_dof_configuration(const Model& model, const Eigen::Ref<const VectorXd>& q);
+inline void check_configuration(const Model& model, const Eigen::Ref<const VectorXd>& q) {
+  if (q.size() != model.dof() || model.has_multi_dof_joints()) check_multi_dof_configuration(model, q);
+}
 
 /// The offset in q of the k-th multi-dof joint's configuration (model.multi_dof_first[k]).
 int configuration_offset(const Model& model, int k);
