@@ -147,11 +147,14 @@ void normalize(const Model& model, VectorRef q) {
   detail::check_size("q", q.size(), model.nq());
   for (std::size_t k = 0; k < model.multi_dof_first.size(); ++k) {
     const auto [offset, count] = unit_block(model.configuration[model.multi_dof_first[k]]);
-    auto block = q.segment(detail::configuration_offset(model, static_cast<int>(k)) + offset, count);
+    const int at = detail::configuration_offset(model, static_cast<int>(k)) + offset;
+    auto block = q.segment(at, count);
     const double norm = block.norm();
     if (!(norm > 0.0) || !std::isfinite(norm))
-      throw std::invalid_argument("normalize: the " + std::string(count == 4 ? "quaternion" : "(cos, sin)") +
-                                  " of joint '" + model.multi_dof_names[k] + "' has norm " + detail::fmt(norm));
+      throw std::invalid_argument("normalize: q[" + std::to_string(at) + ":" + std::to_string(at + count) +
+                                  "], the " + (count == 4 ? "quaternion" : "(cos, sin)") + " of joint '" +
+                                  model.multi_dof_names[k] + "', has norm " + detail::fmt(norm) +
+                                  "; only a non-zero finite one normalizes");
     block /= norm;
   }
 }

@@ -4,6 +4,7 @@
 
 #include "algorithms.hpp"
 #include "base_frame.hpp"
+#include "lie_group.hpp"
 #include "robodyn/aba.hpp"
 #include "robodyn/crba.hpp"
 #include "robodyn/friction.hpp"
@@ -123,6 +124,26 @@ void project(const Model& model, Data& data, const MatrixXd& tree, MatrixXd& out
 }
 
 
+// A's block -ad(qd_j), column k = -[qd_j, e_k], of a joint with n velocity coordinates from `first`
+template <int n, typename Bracket>
+void transport_block(const ConstVectorRef& qd, int first, Bracket bracket, MatrixXd& A) {
+  using V = Eigen::Matrix<double, n, 1>;
+  const V w = qd.segment<n>(first);
+  for (int k = 0; k < n; ++k) A.col(first + k).segment<n>(first) = -bracket(w, V::Unit(k));
+}
+
+// d(dq)/dt = dqd - [qd_j, dq_j] for the tangent deviation q = q_d (+) dq of each multi-dof joint j
+// (the Lie bracket of its algebra, docs/math.md §4.3); the block is zero on 1-dof joints
+void tangent_transport(const Model& model, const ConstVectorRef& qd, MatrixXd& A) {
+  for (int first : model.multi_dof_first) {
+    switch (model.configuration[first]) {
+      case JointConfiguration::FreeFlyer: transport_block<6>(qd, first, detail::se3_bracket<double>, A); break;
+      case JointConfiguration::Spherical: transport_block<3>(qd, first, detail::so3_bracket<double>, A); break;
+      default: transport_block<3>(qd, first, detail::se2_bracket<double>, A);
+    }
+  }
+}
+
 // M(q) + B_m by CRBA and its Cholesky factor in data.llt
 void factor_mass_matrix(const Model& model, Data& data, const ConstVectorRef& q) {
   data.llt.compute(crba(model, data, q));
@@ -190,8 +211,9 @@ Linearization linearize(const Model& model, Data& data, const ConstVectorRef& q,
   rnea_derivatives(model, data, q, qd, qdd);
   factor_mass_matrix(model, data, q);
   const int N = model.dof();
-  // A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]]
+  // A = [[-ad(qd), I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]]
   data.A_lin.topLeftCorner(N, N).setZero();
+  tangent_transport(model, qd, data.A_lin);
   data.A_lin.topRightCorner(N, N).setIdentity();
   data.A_lin.bottomLeftCorner(N, N) = -data.dtau_dq;
   data.A_lin.bottomRightCorner(N, N) = -data.dtau_dqd;

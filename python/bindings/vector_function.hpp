@@ -1,4 +1,4 @@
-// Algorithms f(model, data, x1, ..., xk) -> (N,), every input of size N, bound twice:
+// Algorithms f(model, data, x1, ..., xk) -> (N,), every input of size N (q: nq), bound twice:
 // name(model, data, x1, ..., xk) evaluates one sample (N,) in `data`; name_batch(model, x1,
 // ..., xk) evaluates every row of (T, N) inputs in one C++ loop with the GIL released.
 #pragma once
@@ -26,9 +26,10 @@ inline void def_vector_function(py::module_& m, const char* name, Algorithm1 f, 
   m.def(
       (std::string(name) + "_batch").c_str(),
       [f, x1](const Model& model, const Array& a) {
+        const int N = model.dof();
         const Samples A = batch_arg(a, x1, input_size(model, x1));
-        py::array_t<double> out = new_array({A.rows(), A.cols()});
-        OutRows y(out.mutable_data(), A.rows(), A.cols());
+        py::array_t<double> out = new_array({A.rows(), N});  // (T, N) also for q of nq entries
+        OutRows y(out.mutable_data(), A.rows(), N);
         for_each_sample(model, A.rows(), [&](Data& data, Index t) { y.row(t) = f(model, data, A.row(t).transpose()); });
         return out;
       },

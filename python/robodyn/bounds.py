@@ -74,6 +74,12 @@ class DynamicBounds:
 _K0_REACH = 1.0  # k0's search covers |q_i| <= 1 (m) of the unlimited prismatic coordinates
 
 
+#: Why the bounds refuse multi-dof joints: their box of q and their growth terms are in the
+#: coordinates of revolute and prismatic joints, which a quaternion or a planar (cos, sin) is not.
+FIXED_BASE = ("the bounds are taken over a box of revolute and prismatic coordinates, and a quaternion or "
+              "(cos, sin) pair is not one")
+
+
 def _box(robot: Robot, q_min, q_max) -> tuple:
     """(lo, hi, free): q_min/q_max when given, else the limits; unlimited revolute joints over
     [-pi, pi]; unlimited prismatic joints are `free`, at lo = hi = 0 (their growth is measured
@@ -152,6 +158,7 @@ def coriolis_gain(robot: Robot, q: np.ndarray) -> float:
     the trilinear form u^T S(q, qd) v over unit u, v, qd is sought by alternating maximisation
     (a higher-order power iteration, monotone but local) from each coordinate direction and 2N
     seeded random ones, keeping the best."""
+    robot._refuse_multi_dof("coriolis_gain", FIXED_BASE)
     return _coriolis_gain(robot, q, _coriolis_starts(robot.dof))[0]
 
 
@@ -233,6 +240,7 @@ def dynamic_bounds(robot: Robot, q_min=None, q_max=None, samples: int = 200, see
     can only miss the extreme, never overshoot it: estimate <= true value (>= for k0).
     Certified bounds (per-body terms, see certified_bounds): true value <= certified (>= for k0).
     """
+    robot._refuse_multi_dof("dynamic_bounds", FIXED_BASE)
     lo, hi, free = _box(robot, q_min, q_max)
 
     def eig(q: np.ndarray, k: int) -> np.ndarray:
@@ -292,6 +300,7 @@ def carried_distances(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) -
     grows at most by the half-stroke of a prismatic joint from the centre of the box, where it is
     measured, or by |d_k| for a free one (sum |d_k| <= sqrt(count) ||d||); p_c,b - o_b is fixed in
     body b. A tree without a coordinate map."""
+    robot._refuse_multi_dof("carried_distances", FIXED_BASE)
     q = 0.5 * (lo + hi)
     free = np.zeros(robot.dof, dtype=bool) if free is None else free
     _, c, _ = _body_inertias(robot)
@@ -326,6 +335,7 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
     and ||S(q, qd)|| <= (c["k4"] + c["k5"] ||d|| + c["k5_quadratic"] ||d||^2) ||qd||. An infinite
     value certifies nothing (with a coordinate map and free coordinates, k1..k7 all are).
     """
+    robot._refuse_multi_dof("certified_bounds", FIXED_BASE)
     free = np.zeros(robot.dof, dtype=bool) if free is None else free
     lam_B = np.linalg.eigvalsh(robot.reflected_inertia)
     c = {"k0": max(float(lam_B[0]), 0.0)}

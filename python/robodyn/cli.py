@@ -25,6 +25,8 @@ measurements, t, q_<joint> or q1..qN, tau_<joint> or tau1..tauN, optionally qd_*
 (robodyn.identification.identify, docs/identification.md). ``inspect``
 prints a robot's joints, masses, the leaves of its tree, its friction, M(q) and g(q) at its home
 configuration, the structure of M and g and the bounds on the dynamic terms (robodyn.analysis);
+for a robot with free-flyer, spherical or planar joints also nq and nv, those joints and the
+centre of mass at the neutral configuration (the structure and bounds do not apply to it);
 ``bench`` runs the compiled microbenchmark installed with the package; ``view`` serves the live
 viewer (robodyn.viz, the [viz] extra) on 127.0.0.1 until Ctrl-C.
 """
@@ -48,7 +50,9 @@ from . import _core, analysis, models
 from ._names import unknown
 from .errors import ModelWarning
 from .models import example_robots_dir
+from .robot import _MULTI_DOF_KINDS as MULTI_DOF_KINDS
 from .robot import Robot
+from .robot import _configuration_offsets as configuration_offsets
 
 MJCF_SUFFIXES = (".xml", ".mjcf")
 MODEL_SUFFIX = ".robodyn"  # robodyn's binary model format (Robot.save, Robot.load)
@@ -194,6 +198,23 @@ def home_configuration(lower, upper):
     return np.where(inside, 0.0, 0.5 * (low + high)), ~inside
 
 
+def home(robot):
+    """The home configuration (nq,) of `robot` and which coordinates left 0 (home_configuration
+    on the revolute and prismatic coordinates; the multi-dof joints at their neutral element)."""
+    limits = robot.limits
+    q_one_dof, moved = home_configuration(limits.lower, limits.upper)
+    if robot.nq == robot.nv:
+        return q_one_dof, moved
+    q = robot.neutral()
+    multi = robot._multi_dof_coordinates()
+    offsets = configuration_offsets(robot.model)
+    for i in range(robot.nv):
+        if i not in multi:
+            q[offsets[i]] = q_one_dof[i]
+    moved[list(multi)] = False
+    return q, moved
+
+
 def joint_axes(robot, q):
     """Joint axes in the base frame at q: the angular (revolute) or linear (prismatic) column
     of each joint in the Jacobian of the body it moves."""
@@ -243,6 +264,20 @@ def _masses(robot):
     return ["link masses [kg] (fixed links merged)"] + _table(rows)
 
 
+def _multi_dof(robot, q):
+    """The multi-dof joints and the centre of mass at the neutral configuration (a floating base
+    has no home but its neutral pose); nothing for a robot of 1-dof joints."""
+    if not robot.multi_dof_joints:
+        return []
+    model = robot.model
+    joints = ", ".join(f"{name} ({MULTI_DOF_KINDS[model.configurations[first]]})"
+                       for name, first in zip(model.multi_dof_names, model.multi_dof_first))
+    com = ", ".join(_num(x) for x in robot.center_of_mass(robot.neutral()))
+    return [f"multi-dof joints: {joints}; q has nq = {robot.nq} entries (quaternions x, y, z, w; planar x, y, "
+            f"cos, sin), velocities nv = {robot.nv}",
+            f"centre of mass at the neutral configuration: ({com}) m"]
+
+
 def _home(robot, q, moved):
     if moved.any():
         names = ", ".join(np.asarray(robot.joint_names)[moved])
@@ -261,6 +296,11 @@ def _dynamics(robot, q):
 
 
 def _structure(robot):
+    if robot.multi_dof_joints:
+        try:
+            analysis.coupling_structure(robot)
+        except ValueError as error:
+            return ["inertial couplings of M(q) and gravity structure", f"  not computed: {error}"]
     gs = analysis.gravity_structure(robot)
     return (["inertial couplings of M(q) (mij(qk, ...): depends on those q; mij: constant; 0: identically zero)"]
             + ["  " + row for row in str(analysis.coupling_structure(robot)).splitlines()]
@@ -333,12 +373,12 @@ def summary(robot, label, bounds=True, source=("built-in", None)):
     adds the bounds on the dynamic terms; `source` is robot_source's (kind, path) of the robot."""
     kind, path = source
     tree = urdf_tree(path) if kind in ("URDF", "example-robot-data") else None
-    limits = robot.limits
-    q, moved = home_configuration(limits.lower, limits.upper)
-    header = (f"{robot.name or label}: {robot.dof} dof, total mass {_num(robot.total_mass)} kg, "
+    q, moved = home(robot)
+    sizes = f" (nq = {robot.nq}, nv = {robot.nv})" if robot.nq != robot.nv else ""
+    header = (f"{robot.name or label}: {robot.dof} dof{sizes}, total mass {_num(robot.total_mass)} kg, "
               f"gravity ({', '.join(_num(x) for x in robot.gravity)}) m/s^2, end effector '{robot.end_effector}'")
-    sections = [[header], _joints(robot, q), _masses(robot), _leaves(robot, tree), _friction(robot, kind),
-                _home(robot, q, moved), _dynamics(robot, q), _structure(robot)] + ([_bounds(robot)] if bounds else [])
+    sections = [[header], _multi_dof(robot, q), _joints(robot, q), _masses(robot), _leaves(robot, tree),
+                _friction(robot, kind), _home(robot, q, moved), _dynamics(robot, q), _structure(robot)] + ([_bounds(robot)] if bounds else [])
     return "\n\n".join("\n".join(lines) for lines in sections if lines)
 
 

@@ -76,6 +76,8 @@ class ElasticJointRobot(System):
 
     def __init__(self, robot: Robot, stiffness: Any, motor_inertia: Any, damping: Any = None, model: str = "reduced",
                  gear_ratio: Any = None, rotor_mass: Any = None, rotor_transverse_inertia: Any = None) -> None:
+        robot._refuse_multi_dof("ElasticJointRobot", "each coordinate gets a motor behind a spring, and the "
+                                "coordinates of a multi-dof joint have none")
         N = robot.dof
         K = per_joint(stiffness, "stiffness", N)
         B = per_joint(motor_inertia, "motor_inertia", N)

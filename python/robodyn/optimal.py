@@ -482,6 +482,12 @@ def _failed(stats: dict, what: str) -> None:
                       f"iterate", RuntimeWarning, stacklevel=3)
 
 
+#: Why optimal motions refuse multi-dof joints: their trajectories interpolate q coordinate by
+#: coordinate, which leaves the unit sphere of a quaternion and the circle of a planar (cos, sin).
+INTERPOLATED = ("the trajectory interpolates each entry of q as a polynomial, which does not keep a quaternion "
+                "or (cos, sin) pair of unit norm")
+
+
 # ---- the public functions ----
 def minimum_time(robot: Robot, q_start: Any, q_goal: Any, tau_max: Any, tau_min: Optional[Any] = None,
                  qd_max: Optional[Any] = None, nodes: int = 41, initial: Optional[_trajectory.Trajectory] = None,
@@ -500,6 +506,7 @@ def minimum_time(robot: Robot, q_start: Any, q_goal: Any, tau_max: Any, tau_min:
     RuntimeWarning when IPOPT stops without converging, or when the mesh does not resolve the
     motion (the torque between the samples beyond the limits).
     """
+    robot._refuse_multi_dof("minimum_time", INTERPOLATED)
     upper, lower = _limits(robot, tau_max, tau_min)
     if not (np.all(np.isfinite(upper)) and np.all(np.isfinite(lower))):
         raise ValueError(f"minimum_time needs finite torque limits, got tau_max {upper}, tau_min {lower}")
@@ -559,6 +566,7 @@ def minimum_energy(robot: Robot, q_start: Any, q_goal: Any, duration: float, tau
     non-convex under gravity (swinging motions): the result is a local minimum. Light distal
     links (a wrist) make fast motions cheap: without velocity limits the optimizer may exploit
     the samples (a RuntimeWarning says so), then give qd_max or more nodes."""
+    robot._refuse_multi_dof("minimum_energy", INTERPOLATED)
     T = positive(duration, "duration")
     upper, lower = _limits(robot, tau_max, tau_min)
     W = _weight(R, robot.dof)
@@ -604,6 +612,7 @@ def energy(robot: Robot, traj: _trajectory.Trajectory, R: Optional[Any] = None, 
     """E = int_0^T tau^T R tau dt along a trajectory, tau its inverse dynamics (R symmetric positive
     semi-definite, default the identity): 4-point Gauss-Legendre on `subdivisions` equal parts of each smooth piece of it
     (exact for polynomial torques up to degree 3, e.g. a 1-dof rotor on a cubic)."""
+    robot._refuse_multi_dof("energy", INTERPOLATED)
     if int(subdivisions) != subdivisions or subdivisions < 1:
         raise ValueError(f"subdivisions must be an integer >= 1, got {subdivisions}")
     return _dense_energy(robot, traj, _weight(R, robot.dof, definite=False), int(subdivisions))[0]

@@ -93,6 +93,30 @@ class LinearizationTerms(NamedTuple):
     D: np.ndarray   # dtau/dq = G + C1 + d(M qdd_d)/dq
 
 
+_MULTI_DOF_NV = {_core.JointConfiguration.FreeFlyer: 6, _core.JointConfiguration.Spherical: 3,
+                 _core.JointConfiguration.Planar: 3}
+_MULTI_DOF_KINDS = {_core.JointConfiguration.FreeFlyer: "floating", _core.JointConfiguration.Spherical: "spherical",
+                    _core.JointConfiguration.Planar: "planar"}
+_CONFIGURATION_NQ = {_core.JointConfiguration.Scalar: 1, _core.JointConfiguration.FreeFlyer: 7,
+                     _core.JointConfiguration.Spherical: 4, _core.JointConfiguration.Planar: 4,
+                     _core.JointConfiguration.Rigid: 0}
+
+
+def _configuration_offsets(model: _core.Model) -> np.ndarray:
+    """The offset in q of each body's configuration entries (Data's idx_q)."""
+    sizes = [_CONFIGURATION_NQ[c] for c in model.configurations]
+    return np.concatenate([[0], np.cumsum(sizes[:-1])]).astype(int) if sizes else np.zeros(0, dtype=int)
+
+
+def _unit(rng: np.random.Generator, n: int) -> np.ndarray:
+    """A point uniform on the unit sphere S^(n-1): a normalized standard normal n-vector."""
+    while True:
+        x = rng.standard_normal(n)
+        norm = np.linalg.norm(x)
+        if norm > 1e-8:
+            return x / norm
+
+
 def _transform(origin: Any) -> Any:
     """A 4x4 homogeneous transform (None: identity)."""
     return np.eye(4) if origin is None else origin
@@ -176,10 +200,13 @@ def _refine(f: Callable, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray) -
 
 
 class Robot(System):
-    """A fixed-base robot: a tree of bodies moved by revolute and prismatic joints.
+    """A robot: a tree of bodies moved by revolute and prismatic joints, and by free-flyer
+    ("floating"), spherical and planar joints (a floating base, a ball joint).
 
-    Build it empty and add bodies, or load it with from_urdf / from_dh. N = dof is the number of
-    joint coordinates; q, qd, qdd, tau are (N,) for one sample or (T, N) for a batch. Batches may
+    Build it empty and add bodies, or load it with from_urdf / from_dh. N = dof = nv is the number
+    of velocity coordinates; qd, qdd, tau are (N,) for one sample or (T, N) for a batch, and q is
+    (nq,) or (T, nq), nq = N plus one per multi-dof joint (a quaternion or a planar (cos, sin);
+    neutral, integrate, difference, normalize and random_configuration work in that space). Batches may
     run in several threads at once; adding bodies while another thread evaluates is not allowed.
     Every method that takes a batch takes `threads`: the C++ threads of that batch (None: the
     default of robodyn.set_num_threads, see robodyn.parallel); the results do not depend on it.
@@ -235,7 +262,8 @@ class Robot(System):
     def add_body(self, name: str, parent: str = "base", joint: str = "revolute", axis: Sequence[float] = (0, 0, 1),
                  origin: Any = None, mass: float = 0.0, com: Sequence[float] = (0, 0, 0), inertia: Any = None,
                  joint_name: Optional[str] = None, limits: Optional[dict] = None, body_origin: Any = None) -> None:
-        """Adds body `name` carried by frame `parent` through a "revolute", "prismatic" or "fixed" joint.
+        """Adds body `name` carried by frame `parent` through a "revolute", "prismatic", "floating"
+        (free-flyer), "spherical", "planar" or "fixed" joint (docs/math.md, "Multi-dof joints").
 
         origin: 4x4 placement of the joint frame in the parent frame; axis (3,): the joint axis in
         the joint frame; body_origin: 4x4 placement of the body frame in the moving joint frame;
@@ -371,6 +399,109 @@ class Robot(System):
         """The size of the configuration q: nv plus one per free-flyer, spherical and planar joint
         (docs/math.md, "Multi-dof joints")."""
         return self._model.nq
+
+    @property
+    def multi_dof_joints(self) -> list[str]:
+        """The names of the free-flyer, spherical and planar joints, in tree order (empty for a
+        robot of revolute and prismatic joints only)."""
+        return list(self._model.multi_dof_names)
+
+    def _multi_dof_coordinates(self) -> dict:
+        """{coordinate index: the name of its multi-dof joint} for the nv coordinates of those joints."""
+        model, owner = self._model, {}
+        for first, name in zip(model.multi_dof_first, model.multi_dof_names):
+            owner.update({i: name for i in range(first, first + _MULTI_DOF_NV[model.configurations[first]])})
+        return owner
+
+    def _refuse_multi_dof(self, where: str, why: str) -> None:
+        """ValueError naming the robot's first multi-dof joint when it has one: `where` does not
+        apply to such joints because `why`."""
+        if self._model.multi_dof_first:
+            first = self._model.multi_dof_first[0]
+            kind = _MULTI_DOF_KINDS[self._model.configurations[first]]
+            raise ValueError(f"{where}: joint '{self._model.multi_dof_names[0]}' is a {kind} joint (nq = "
+                             f"{self.nq} != nv = {self.nv}); {why}")
+
+    # ---- the configuration space (docs/math.md, "Multi-dof joints") ----
+    # q has nq entries, velocities nv; on revolute and prismatic joints q (+) v = q + v
+
+    def _configurations(self, q: Any, name: str) -> tuple:
+        """q as (T, nq) rows and whether it was one sample (nq,); ValueError naming `name` otherwise."""
+        x = real_array(q, name)
+        if x.ndim not in (1, 2) or x.shape[-1] != self.nq:
+            given = " (a velocity of size nv was given)" if x.ndim and x.shape[-1] == self.nv != self.nq else ""
+            raise ValueError(f"{name} has shape {x.shape}, expected ({self.nq},) or (T, {self.nq}): nq = "
+                             f"{self.nq}{given}")
+        return np.atleast_2d(x), x.ndim == 1
+
+    def _velocities(self, v: Any, name: str, rows: int, single: bool) -> np.ndarray:
+        """v as (rows, nv), the shape of the configurations it goes with; ValueError naming `name` otherwise."""
+        x = real_array(v, name)
+        expected = (self.nv,) if single else (rows, self.nv)
+        if x.shape != expected:
+            raise ValueError(f"{name} has shape {x.shape}, expected {expected}: nv = {self.nv}")
+        return np.atleast_2d(x)
+
+    def neutral(self) -> np.ndarray:
+        """The neutral configuration (nq,): zero on revolute and prismatic joints, identity
+        quaternions (x, y, z, w) = (0, 0, 0, 1), planar (x, y, cos, sin) = (0, 0, 1, 0)."""
+        return _core.neutral(self._model)
+
+    def integrate(self, q: Any, v: Any, dt: float = 1.0) -> np.ndarray:
+        """q (+) dt v, the configuration reached from q at the constant velocity v after dt
+        (Pinocchio's integrate: q + dt v on 1-dof joints, q exp(dt v) on the Lie groups of the
+        multi-dof joints, v in the child frame): (nq,) for q (nq,) and v (nv,), (T, nq) for rows."""
+        Q, single = self._configurations(q, "q")
+        dt = float(dt)
+        if not np.isfinite(dt):
+            raise ValueError(f"dt must be finite, got {dt}")
+        out = _core.integrate(self._model, Q, dt * self._velocities(v, "v", len(Q), single))
+        return out[0] if single else out
+
+    def difference(self, q0: Any, q1: Any) -> np.ndarray:
+        """q1 (-) q0, the velocity v with q0 (+) v = q1 (Pinocchio's difference, the logarithm on
+        the multi-dof joints): (nv,) for one pair (nq,), (T, nv) for rows (T, nq)."""
+        Q0, single = self._configurations(q0, "q0")
+        Q1, single1 = self._configurations(q1, "q1")
+        if Q1.shape != Q0.shape or single1 != single:
+            raise ValueError(f"q1 has shape {np.shape(q1)}, expected the shape of q0 {np.shape(q0)}")
+        out = _core.difference(self._model, Q0, Q1)
+        return out[0] if single else out
+
+    def normalize(self, q: Any) -> np.ndarray:
+        """q with unit quaternions and unit planar (cos, sin) pairs, the other entries as given:
+        (nq,) or (T, nq). ValueError for a pair or quaternion of norm zero."""
+        Q, single = self._configurations(q, "q")
+        out = _core.normalize(self._model, Q)
+        return out[0] if single else out
+
+    def random_configuration(self, rng: Any = None) -> np.ndarray:
+        """A random configuration (nq,); rng: a numpy Generator, a seed, or None (fresh entropy).
+
+        Revolute and prismatic coordinates are uniform within their limits, within +-pi rad or
+        +-1 m where a limit is infinite (the finite bound kept). A free-flyer's and a planar
+        joint's translation is uniform in the box +-1 m, a planar joint's angle within +-pi, and
+        quaternions are uniform on the unit sphere S^3 (normalized Gaussian 4-vectors).
+        """
+        rng = np.random.default_rng(rng)
+        model, limits = self._model, self._model.limits
+        q = self.neutral()
+        for i, (kind, iq) in enumerate(zip(model.configurations, _configuration_offsets(model))):
+            if kind == _core.JointConfiguration.Scalar:
+                span = np.pi if model.joint_types[i] == _core.JointType.Revolute else 1.0
+                lo, hi = limits[i].lower, limits[i].upper
+                lo = lo if np.isfinite(lo) else (hi - 2.0 * span if np.isfinite(hi) else -span)
+                hi = hi if np.isfinite(hi) else lo + 2.0 * span
+                q[iq] = rng.uniform(lo, hi)
+            elif kind == _core.JointConfiguration.FreeFlyer:
+                q[iq:iq + 3] = rng.uniform(-1.0, 1.0, 3)
+                q[iq + 3:iq + 7] = _unit(rng, 4)
+            elif kind == _core.JointConfiguration.Spherical:
+                q[iq:iq + 4] = _unit(rng, 4)
+            elif kind == _core.JointConfiguration.Planar:
+                theta = rng.uniform(-np.pi, np.pi)
+                q[iq:iq + 4] = [*rng.uniform(-1.0, 1.0, 2), np.cos(theta), np.sin(theta)]
+        return q
 
     @property
     def joint_names(self) -> list[str]:
@@ -519,6 +650,7 @@ class Robot(System):
         rotors' mass and transverse inertia. The robot keeps its N coordinates; its motors, if
         any, are not copied (the rotor bodies replace their B_m), its friction is.
         """
+        self._refuse_multi_dof("with_rotor_bodies", "a rotor turns with one revolute or prismatic coordinate")
         return Robot.from_model(rotor_bodies(self._model, self.joint_names, rotor_inertia, gear_ratio, rotor_mass,
                                              rotor_transverse_inertia, _core.RotorCoordinates.Rigid))
 
@@ -533,6 +665,12 @@ class Robot(System):
         theta_m = Gamma q, and rotor_inertia and gear_ratio per motor.
         """
         rows = list(range(self.dof)) if joints is None else [self._coordinate(j, "joints") for j in joints]
+        multi = self._multi_dof_coordinates()
+        for i in rows:
+            if i in multi:
+                raise ValueError(f"set_motors: coordinate '{self.joint_names[i]}' belongs to the multi-dof joint "
+                                 f"'{multi[i]}', which has no motor (a motor turns one revolute or prismatic joint); "
+                                 f"give joints=, the coordinates that have motors")
         n_r = gear_ratios(gear_ratio, [self.joint_names[i] for i in rows])
         Gamma = np.zeros((len(rows), self.dof))
         Gamma[np.arange(len(rows)), rows] = n_r
@@ -545,6 +683,8 @@ class Robot(System):
 
         rotor_inertia: I_m per motor (scalar or (N,)); None keeps those of set_motors.
         """
+        self._refuse_multi_dof("set_transmission", "Gamma (N, N) puts a motor on every coordinate, and the coordinates "
+                               "of a multi-dof joint have none; use set_motors(..., joints=...)")
         G = real_array(Gamma, "Gamma")
         if G.shape != (self.dof, self.dof):
             raise ValueError(f"Gamma has shape {G.shape}, expected ({self.dof}, {self.dof})")
@@ -646,6 +786,8 @@ class Robot(System):
         refinement (L-BFGS-B, central-difference gradients) from the best three samples of each
         extreme. A narrow extremum can be missed; more samples search harder.
         """
+        self._refuse_multi_dof("motor_side", "it searches a box of revolute and prismatic coordinates, which a "
+                               "quaternion or (cos, sin) pair is not")
         inertia = None
         if q is not None:
             inertia = self._motor_side_inertia(np.atleast_2d(q))
@@ -679,6 +821,30 @@ class Robot(System):
                 raise ValueError(f"friction model {name!r} is not one of {list(_FRICTION_KINDS)}")
         return names
 
+    def _one_dof_friction(self, levels: dict, model: Any, kinds: list) -> tuple:
+        """The friction `levels` ({name: value}) and `kinds` with zeros and "static" on the
+        coordinates of multi-dof joints, where a scalar level does not reach; ValueError for a
+        level or a LuGre kind given there (friction acts on revolute and prismatic joints only)."""
+        multi = self._multi_dof_coordinates()
+        if not multi:
+            return tuple(levels.values()), kinds
+        out = []
+        for name, value in levels.items():
+            x = None if value is None else per_joint(value, name, self.dof)
+            for i in multi if x is not None else ():
+                if x[i] != 0.0 and np.ndim(value) != 0:
+                    raise ValueError(f"set_friction: {name}[{i}] = {x[i]} on coordinate '{self.joint_names[i]}' of "
+                                     f"the multi-dof joint '{multi[i]}': friction acts on revolute and prismatic "
+                                     f"joints only")
+                x[i] = 0.0
+            out.append(x)
+        for i in multi:
+            if kinds[i] == "lugre" and not isinstance(model, str):
+                raise ValueError(f"set_friction: model[{i}] = 'lugre' on coordinate '{self.joint_names[i]}' of the "
+                                 f"multi-dof joint '{multi[i]}': friction acts on revolute and prismatic joints only")
+            kinds[i] = "static"
+        return tuple(out), kinds
+
     def set_friction(self, viscous: Any = 0.0, coulomb: Any = 0.0, coulomb_negative: Any = None,
                      breakaway: Any = None, stribeck_velocity: Any = None, stribeck_exponent: Any = 2.0,
                      smoothing: Any = 0.0, model: Any = "static", sigma0: Any = None, sigma1: Any = None) -> None:
@@ -694,11 +860,16 @@ class Robot(System):
         model "lugre" (one internal state z per joint): dz/dt = v - sigma0 |v| z / g(v),
             g(v) = F_C + (F_S - F_C) exp(-(v / v_s)^2), tau_f = sigma0 z + sigma1 dz/dt + F_V v
             (viscous is sigma2); needs sigma0 > 0 and one Coulomb level (sigma1 default 0).
-        `model` may also name a kind per joint. inverse_dynamics, forward_dynamics and
+        `model` may also name a kind per joint. The coordinates of free-flyer, spherical and
+        planar joints have no friction: a scalar leaves them out, an (N,) entry there must be 0. inverse_dynamics, forward_dynamics and
         friction_torque use the LuGre joints' steady state g(v) sgn(v) + F_V v; lugre_friction
         and lugre_state_derivative give the dynamic model for simulation.
         """
         kinds = self._friction_models(model)
+        levels = {"viscous": viscous, "coulomb": coulomb, "coulomb_negative": coulomb_negative,
+                  "breakaway": breakaway, "sigma0": sigma0, "sigma1": sigma1}
+        (viscous, coulomb, coulomb_negative, breakaway, sigma0, sigma1), kinds = self._one_dof_friction(levels, model,
+                                                                                                         kinds)
         FV = per_joint(viscous, "viscous", self.dof)
         FC = per_joint(coulomb, "coulomb", self.dof)
         FC_neg = FC if coulomb_negative is None else per_joint(coulomb_negative, "coulomb_negative", self.dof)
@@ -1035,13 +1206,15 @@ class Robot(System):
         dJ/dt comes from jdot(q, qd) when given, else by a complex step of f (exact to rounding for a
         complex-safe f; checked). See robodyn.task_space.coordinate_change.
         """
+        self._refuse_multi_dof("coordinate_change", "p = f(q) needs a square J = df/dq and moves q along qd, and q "
+                               "(nq) and qd (nv) differ in size")
         return _task_space.coordinate_change(self, f, q, qd, jdot, max_condition)
 
     # ---- derivatives and linearization (docs/math.md §4) ----
 
     def inverse_dynamics_derivatives(self, q: Any, qd: Any, qdd: Any, threads: Optional[int] = None) -> tuple:
         """(dtau_dq, dtau_dqd) of inverse_dynamics at (q, qd, qdd): (N, N) each, or (T, N, N) for a
-        batch. Analytic (the Carpentier-Mansard recursion in C++, O(N^2)), the whole model: motors add
+        batch; d/dq in the tangent space of q (tau(q (+) dq), docs/math.md §4.3) on multi-dof joints. Analytic (the Carpentier-Mansard recursion in C++, O(N^2)), the whole model: motors add
         nothing (B_m is constant), friction its slope to dtau_dqd; with sgn Coulomb friction, the
         step at qd_i = 0 is left out there (only the viscous slope counts). dtau/dqdd = mass_matrix(q).
         """
@@ -1074,6 +1247,9 @@ class Robot(System):
         (2N, 2N) and (2N, N), or (T, 2N, 2N) and (T, 2N, N) for a trajectory (T, N) evaluated in one
         C++ call. With qd and qdd omitted: the equilibrium (q, 0) held by u_e = g(q), where
         A = [[0, I], [-M^-1 G, 0]] (the lower right block is -M^-1 F_V with viscous friction).
+        With multi-dof joints x deviates in the tangent space, [dq; dqd] (2 nv) with q = q_d (+) dq
+        (integrate), and the upper left block is -ad(qd) on each such joint (docs/math.md §4.3);
+        q is (nq,) or (T, nq), the derivatives everywhere are tangent-space ones.
         """
         q, qd, qdd = self._trajectory_sample(q, qd, qdd, "linearize")
         return self._evaluate(_core.linearize, _core.linearize_batch, q, qd, qdd, threads=threads)

@@ -110,7 +110,7 @@ class TaskSpace:
 def task_space(robot: Any, q: Any, qd: Any, frame: Optional[str] = None, rows: Rows = None,
                damping: float = 0.0, max_condition: float = MAX_CONDITION) -> TaskSpace:
     """The task-space dynamics of the origin of `frame` (default: the end effector); see the
-    module docstring. q, qd: (N,), or (T, N) for a batch (one C++ call per term).
+    module docstring. q (nq,) and qd (N,), or (T, nq) and (T, N) for a batch (one C++ call per term).
 
     rows selects the task rows from [x, y, z, wx, wy, wz] (task_rows); the default is all six. A
     robot that cannot move all of them, such as a planar arm (its J has zero rows), must name the
@@ -124,8 +124,8 @@ def task_space(robot: Any, q: Any, qd: Any, frame: Optional[str] = None, rows: R
         raise ValueError(f"damping must be finite and >= 0, got {damping}")
     frame = robot.end_effector if frame is None else frame
     q, qd = real_array(q, "q"), real_array(qd, "qd")
-    if q.shape != qd.shape:
-        raise ValueError(f"qd has shape {qd.shape}, expected the shape of q {q.shape}")
+    if q.ndim not in (1, 2) or qd.shape != q.shape[:-1] + (robot.dof,):
+        raise ValueError(f"qd has shape {qd.shape}, expected {q.shape[:-1] + (robot.dof,)} for q of shape {q.shape}")
     J = robot.jacobian(q, frame)[..., selected, :]
     Jdot_qd = robot.jdot_qd(q, qd, frame)[..., selected]
     M, c, g = robot.mass_matrix(q), robot.coriolis(q, qd), robot.gravity_torque(q)

@@ -70,6 +70,27 @@ inline Model random_tree(int N, bool branched, unsigned seed) {
   return model;
 }
 
+/// A floating-base tree of N + 3 bodies: a free-flyer base, a spherical and a planar joint among
+/// N revolute and prismatic ones, and a tool frame.
+inline Model random_floating_tree(int N, unsigned seed) {
+  Rng rng(seed);
+  Model model("world");
+  model.set_gravity(random_vector3(rng, 10.0));
+  model.add_body("base_link", "world", "root", JointType::FreeFlyer, {}, random_placement(rng), random_inertia(rng));
+  std::vector<std::string> names = {"base_link"};
+  for (int i = 0; i < N + 2; ++i) {
+    const std::string parent = names[std::uniform_int_distribution<int>(0, static_cast<int>(names.size()) - 1)(rng)];
+    const JointType type = i == 0   ? JointType::Spherical
+                           : i == 1 ? JointType::Planar
+                           : uniform(rng, 0.0, 1.0) < 0.7 ? JointType::Revolute : JointType::Prismatic;
+    names.push_back("body" + std::to_string(i));
+    model.add_body(names.back(), parent, "joint" + std::to_string(i), type, random_vector3(rng),
+                   random_placement(rng), random_inertia(rng), {}, random_placement(rng));
+  }
+  model.add_frame("tool", names.back(), random_placement(rng));
+  return model;
+}
+
 /// Parameters of the planar 2R of docs/math.md §1.1: link lengths l, masses m, CoM distances d from
 /// the joints, inertias I about the CoMs normal to the plane, gravity g0.
 struct Planar2R {

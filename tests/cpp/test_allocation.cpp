@@ -44,8 +44,11 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
   Rng rng(seed);
   const int N = model.dof();
   Data data(model);
-  const VectorXd q = random_vector(rng, N), qd = random_vector(rng, N), qdd = random_vector(rng, N),
-                 tau = random_vector(rng, N);
+  VectorXd q(model.nq()), q0(model.nq());
+  neutral(model, q0);
+  integrate(model, q0, random_vector(rng, N), q);  // a valid configuration, unit quaternions included
+  const VectorXd qd = random_vector(rng, N), qdd = random_vector(rng, N), tau = random_vector(rng, N);
+  VectorXd v(N);
   const int frame = static_cast<int>(model.frames.size()) - 1;  // the last frame added
   Placement X;
   double T = 0.0, U = 0.0;
@@ -85,14 +88,19 @@ void check_model(const std::string& name, const Model& model, unsigned seed) {
   CHECK_NO_ALLOCATION(friction_torque(model, data, qd));
   CHECK_NO_ALLOCATION(lugre_state_derivative(model, data, qd, tau));
   CHECK_NO_ALLOCATION(lugre_friction(model, data, qd, tau));
-  CHECK_NO_ALLOCATION(kinetic_energy_gradient(model, data, q, qd));
-  CHECK_NO_ALLOCATION(momentum_dynamics(model, data, q, qd, tau));
+  if (!model.has_multi_dof_joints()) {  // the momentum form refuses multi-dof joints
+    CHECK_NO_ALLOCATION(kinetic_energy_gradient(model, data, q, qd));
+    CHECK_NO_ALLOCATION(momentum_dynamics(model, data, q, qd, tau));
+  }
   CHECK_NO_ALLOCATION(forward_dynamics_stiction(model, data, q, qd, tau, 2.0));  // every joint at rest
   CHECK_NO_ALLOCATION(rnea_derivatives(model, data, q, qd, qdd));
   CHECK_NO_ALLOCATION(gravity_jacobian(model, data, q));
   CHECK_NO_ALLOCATION(coriolis_derivatives(model, data, q, qd));
   CHECK_NO_ALLOCATION(forward_dynamics_derivatives(model, data, q, qd, tau));
   CHECK_NO_ALLOCATION(linearize(model, data, q, qd, qdd));
+  CHECK_NO_ALLOCATION(integrate(model, q, qd, q0));
+  CHECK_NO_ALLOCATION(difference(model, q, q0, v));
+  CHECK_NO_ALLOCATION(normalize(model, q0));
   CHECK(X.p.allFinite() && std::isfinite(T) && std::isfinite(U) && data.qdd.allFinite());
 }
 
@@ -131,5 +139,6 @@ int main() {
   run("DH arm", [] { check_model("DH arm", dh::build(dh_arm_standard()), 15); });
   run("mapped tree with motors and friction",
       [] { check_model("mapped tree with motors and friction", mapped_model(), 16); });
+  run("floating tree", [] { check_model("floating tree", random_floating_tree(8, 5), 17); });
   return exit_code();
 }

@@ -1,5 +1,5 @@
 // Closed-form oracles: the planar 2R of docs/math.md §1.1 (built with add_body and from DH tables),
-// single pendulums, and a Cartesian robot.
+// single pendulums, a Cartesian robot, and a free rigid body on a free-flyer joint.
 #include <cmath>
 
 #include "check.hpp"
@@ -138,6 +138,36 @@ void cartesian() {
   }
 }
 
+// One free rigid body on a free-flyer joint, body frame at its CoM: with q = [p; quaternion],
+// v = [v; w] and qdd = [vdot; wdot] in the body frame (Pinocchio's layout), the Newton-Euler
+// equations of the body give tau = [m (vdot + w x v) - m R^T g; I wdot + w x I w] (the force and
+// torque on the body in its own frame, g the gravity in the base frame).
+void free_body() {
+  Rng rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vector3d gravity = random_vector3(rng, 10.0);
+    BodyInertia body = random_inertia(rng);
+    body.com.setZero();
+    Model model("world");
+    model.set_gravity(gravity);
+    const Placement joint = random_placement(rng);
+    model.add_body("body", "world", "root", JointType::FreeFlyer, Vector3d::Zero(), joint, body);
+    CHECK(model.nq() == 7 && model.nv() == 6);
+    Data data(model);
+    const Eigen::Quaterniond quaternion = Eigen::Quaterniond(Eigen::Vector4d(random_vector(rng, 4))).normalized();
+    VectorXd q(7);
+    q << random_vector3(rng), quaternion.coeffs();  // coeffs(): (x, y, z, w)
+    const VectorXd qd = random_vector(rng, 6), qdd = random_vector(rng, 6);
+    // R: the body's orientation in the world: the joint placement turned by the quaternion
+    const Matrix3d R = joint.R * quaternion.toRotationMatrix();
+    const Vector3d v = qd.head<3>(), w = qd.tail<3>();
+    VectorXd tau(6);
+    tau << body.mass * (qdd.head<3>() + w.cross(v)) - body.mass * R.transpose() * gravity,
+        body.inertia * qdd.tail<3>() + w.cross(body.inertia * w);
+    CHECK_NEAR(rnea(model, data, q, qd, qdd), tau, tol);
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -145,5 +175,6 @@ int main() {
   RUN(planar_2r_by_dh);
   RUN(pendulum);
   RUN(cartesian);
+  RUN(free_body);
   return exit_code();
 }

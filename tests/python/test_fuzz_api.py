@@ -65,8 +65,35 @@ def fuzz_robot() -> rd.Robot:
     return robot
 
 
+def floating_robot() -> rd.Robot:
+    """A free-flyer base carrying a revolute and a spherical joint, a tool frame."""
+    robot = rd.Robot()
+    inertia = np.diag([0.01, 0.02, 0.025])
+    robot.add_body("trunk", joint="floating", mass=5.0, com=(0.0, 0.0, 0.1), inertia=inertia)
+    shift = np.eye(4)
+    shift[:3, 3] = (0.2, 0.0, 0.0)
+    robot.add_body("arm", parent="trunk", axis=(0, 1, 0), origin=shift, mass=1.0, com=(0.1, 0, 0), inertia=inertia)
+    robot.add_body("wrist", parent="arm", joint="spherical", origin=shift, mass=0.5, com=(0.05, 0, 0), inertia=inertia)
+    robot.add_frame("tool", "wrist", shift)
+    return robot
+
+
 ROBOT = fuzz_robot()
 N = ROBOT.dof
+FLOATING = floating_robot()
+NQ, NV = FLOATING.nq, FLOATING.nv
+UNIT_QUATERNIONS = [slice(3, 7), slice(8, 12)]  # the free-flyer's and the spherical joint's (x, y, z, w)
+
+
+def on_the_configuration_space(call_name: str, name: str, values: np.ndarray) -> np.ndarray:
+    """The values of a floating robot's configuration argument with identity quaternions (exact
+    in every dtype), so that only its other entries are random; other arguments as they are."""
+    if not call_name.startswith("floating_") or name not in ("q", "q0", "q1"):
+        return values
+    values = values.copy()
+    for block in UNIT_QUATERNIONS:
+        values[..., block] = (0.0, 0.0, 0.0, 1.0)
+    return values
 ELASTIC = rd.ElasticJointRobot(rd.models.planar_2r(), stiffness=[500.0, 300.0], motor_inertia=[2.0, 0.64],
                                damping=[1.0, 0.5])
 CHAIN = four_bar()
@@ -133,6 +160,22 @@ CALLS = {
     "elastic_linearize": (ELASTIC.linearize, [("x", 4 * ELASTIC.dof), ("tau", ELASTIC.dof)]),
     "elastic_equilibrium_theta": (lambda theta: ELASTIC.equilibrium(theta=theta), [("theta", ELASTIC.dof)]),
     "elastic_equilibrium_tau": (lambda tau: ELASTIC.equilibrium(tau=tau), [("tau", ELASTIC.dof)]),
+    "integrate": (ROBOT.integrate, [("q", N), ("v", N)]),
+    "difference": (ROBOT.difference, [("q0", N), ("q1", N)]),
+    "normalize": (ROBOT.normalize, [("q", N)]),
+    "floating_integrate": (lambda q, v: FLOATING.integrate(q, v, dt=0.5), [("q", NQ), ("v", NV)]),
+    "floating_difference": (FLOATING.difference, [("q0", NQ), ("q1", NQ)]),
+    "floating_normalize": (FLOATING.normalize, [("q", NQ)]),
+    "floating_inverse_dynamics": (FLOATING.inverse_dynamics, [("q", NQ), ("qd", NV), ("qdd", NV)]),
+    "floating_mass_matrix": (FLOATING.mass_matrix, [("q", NQ)]),
+    "floating_forward_dynamics": (FLOATING.forward_dynamics, [("q", NQ), ("qd", NV), ("tau", NV)]),
+    "floating_jacobian": (_frame(FLOATING.jacobian), [("q", NQ)]),
+    "floating_jdot_qd": (_frame(FLOATING.jdot_qd), [("q", NQ), ("qd", NV)]),
+    "floating_centroidal_momentum": (FLOATING.centroidal_momentum, [("q", NQ), ("qd", NV)]),
+    "floating_regressor": (FLOATING.regressor, [("q", NQ), ("qd", NV), ("qdd", NV)]),
+    "floating_linearize": (FLOATING.linearize, [("q", NQ), ("qd", NV), ("qdd", NV)]),
+    "floating_task_space": (lambda q, qd: FLOATING.task_space(q, qd, frame="tool", damping=0.1),
+                            [("q", NQ), ("qd", NV)]),
     "chain_loop_residual": (CHAIN.loop_residual, [("q", NT)]),
     "chain_loop_error": (CHAIN.loop_error, [("x", NT)]),
     "chain_loop_error_of_state": (CHAIN.loop_error, [("x", 2 * NT)]),
@@ -166,6 +209,8 @@ NOT_FUZZED_HERE = {
     "view",  # starts a server: test_viz_viewer checks its q
     "parameter_names", "dynamic_parameters",  # no array inputs: test_regressor checks them
     "set_dynamic_parameters",  # changes the robot: its pi in test_builder_parameters_build_or_raise_value_error
+    "nq", "nv", "multi_dof_joints", "neutral",  # descriptions; neutral: test_floating_api
+    "random_configuration",  # takes a seed: test_floating_api checks what it draws
 }
 
 
@@ -300,10 +345,11 @@ def test_valid_inputs_of_any_layout_and_dtype_equal_float64(call_name, data):
     rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
     T = data.draw(st.sampled_from([None, None, 0, 1, 4]))
     args, canonical = [], []
-    for _, size in params:
+    for name, size in params:
         dtype = data.draw(st.sampled_from(VALID_DTYPES))
         layout = data.draw(st.sampled_from(LAYOUTS[:-1] if T == 0 else LAYOUTS))  # [] has lost its width
-        values = exact_values(rng, (size,) if T is None else (T, size), dtype)
+        values = on_the_configuration_space(call_name, name, exact_values(rng, (size,) if T is None else (T, size),
+                                                                          dtype))
         args.append(render(values, dtype, layout))
         canonical.append(np.ascontiguousarray(values))
     got, expected = outcome(call, args), outcome(call, canonical)
@@ -321,7 +367,8 @@ def test_a_defective_input_raises_value_error_naming_it(call_name, data):
     call, params = CALLS[call_name]
     rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
     T = None if call_name in SINGLE_ONLY else data.draw(st.sampled_from([None, 0, 3]))
-    args = [exact_values(rng, (size,) if T is None else (T, size), np.float64) for _, size in params]
+    args = [on_the_configuration_space(call_name, name, exact_values(rng, (size,) if T is None else (T, size),
+                                                                     np.float64)) for name, size in params]
     k = data.draw(st.integers(0, len(params) - 1))
     defect = data.draw(st.sampled_from([d for d in DEFECTS if not (d == "rows" and k == 0)]))
     if (defect == "rows" and T is None) or (defect in ("nan", "inf", "-inf", "none") and T == 0):

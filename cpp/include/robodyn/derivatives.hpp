@@ -54,7 +54,9 @@ ForwardDynamicsDerivatives forward_dynamics_derivatives(const Model& model, Data
 /// The linearization of M(q) qdd + c + g + tau_f = u along (q, qd, qdd) (docs/math.md §4.3):
 /// M dqdd + C2 dqd + D dq = du with D = dtau/dq, C2 = dtau/dqd, hence
 /// A = [[0, I], [-M^-1 D, -M^-1 C2]], B = [[0], [M^-1]]. At an equilibrium (q_e, 0, 0) D = G and,
-/// without friction, C2 = 0. O(N^3). Throws std::domain_error when M is not positive definite.
+/// without friction, C2 = 0. With multi-dof joints the state deviation is [dq; dqd] in the tangent
+/// space, q = q_d (+) dq, and the upper left block is -ad(qd_j) on each such joint (docs/math.md
+/// §4.3). O(N^3). Throws std::domain_error when M is not positive definite.
 Linearization linearize(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                         const ConstVectorRef& qdd);
 

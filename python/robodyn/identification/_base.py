@@ -106,10 +106,14 @@ def sample_box(robot: Any) -> tuple:
 
 
 def random_states(robot: Any, samples: int, seed: int) -> tuple:
-    """q uniform in sample_box, qd and qdd standard normal: (samples, N) each."""
+    """q uniform in sample_box, qd and qdd standard normal: (samples, N) each. A robot with
+    multi-dof joints draws q (samples, nq) by Robot.random_configuration instead."""
     rng = np.random.default_rng(seed)
-    lower, upper = sample_box(robot)
-    q = lower + (upper - lower) * rng.random((samples, robot.dof))
+    if getattr(robot, "multi_dof_joints", None):
+        q = np.array([robot.random_configuration(rng) for _ in range(samples)])
+    else:
+        lower, upper = sample_box(robot)
+        q = lower + (upper - lower) * rng.random((samples, robot.dof))
     return q, rng.standard_normal((samples, robot.dof)), rng.standard_normal((samples, robot.dof))
 
 
@@ -140,7 +144,8 @@ def base_parameters(robot: Any, friction: Any = (), motors: bool = False, sample
     "coulomb", "offset", or a comma-separated string) and, with `motors`, the rotor inertias.
 
     W stacks Robot.regressor over `samples` seeded random states: q uniform within the joint limits
-    (a full turn, or +-1 m, for a coordinate without limits), qd and qdd standard normal. Its
+    (a full turn, or +-1 m, for a coordinate without limits; Robot.random_configuration on a robot
+    with multi-dof joints), qd and qdd standard normal. Its
     pivoted QR (scipy.linalg.qr, pivoting=True) keeps the columns with |R_ii| > tolerance |R_11|:
     tolerance is relative to the largest pivot, |R_11| = the largest column norm of W, so that it
     does not depend on the units of the torques (see TOLERANCE for the margin on both sides).

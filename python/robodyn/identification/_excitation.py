@@ -464,6 +464,11 @@ def _design(robot: Robot, duration: Any, harmonics: Any, base_frequency: Any, fr
     return _Design(robot, t, harmonics, frequency, base, (friction, motors), bounds, criterion), duration
 
 
+#: Why excitation trajectories refuse multi-dof joints: each coordinate is a Fourier series, which
+#: a quaternion or a planar (cos, sin) pair of unit norm is not.
+FOURIER = "each coordinate of q is a Fourier series, and a quaternion or (cos, sin) pair must keep unit norm"
+
+
 def random_excitation(robot: Robot, duration: float, harmonics: int = 5, base_frequency: Optional[float] = None,
                       friction: Any = (), motors: bool = False, samples: Optional[int] = None, q_lower: Any = None,
                       q_upper: Any = None, qd_max: Any = None, qdd_max: Any = None, tau_max: Any = None,
@@ -473,6 +478,7 @@ def random_excitation(robot: Robot, duration: float, harmonics: int = 5, base_fr
     to rest at t = 0; q0 is the middle of each joint's range; each joint is scaled to touch its
     tightest position, velocity or acceleration limit at the samples, then all together shrunk in
     5 % steps until the effort is within its limits. Arguments as for excitation()."""
+    robot._refuse_multi_dof("random_excitation", FOURIER)
     design, duration = _design(robot, duration, harmonics, base_frequency, friction, motors, samples,
                                (q_lower, q_upper, qd_max, qdd_max, tau_max))
     return design.excitation(design.random(seed), duration, {"seed": seed})
@@ -505,6 +511,7 @@ def excitation(robot: Robot, duration: float, harmonics: int = 5, base_frequency
     convergence, or after max_iter iterations (with a RuntimeWarning); progress: a tqdm bar over
     its iterations. The result's condition is cond(W), which is not optimized itself (it is not
     smooth), and log_det is log det A whatever the criterion."""
+    robot._refuse_multi_dof("excitation", FOURIER)
     max_iter = _integer(max_iter, "max_iter", 1)
     tol = positive(tol, "tol")
     design, duration = _design(robot, duration, harmonics, base_frequency, friction, motors, samples,

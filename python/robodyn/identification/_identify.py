@@ -120,13 +120,18 @@ def _trajectory(robot: Any, t: Any, q: Any, tau: Any, qd: Any, qdd: Any) -> tupl
     require_finite(t, "t")
     if (qd is None) != (qdd is None):
         raise ValueError("identify: give both qd and qdd, or neither (then they are derived from q)")
+    if qd is None and getattr(robot, "multi_dof_joints", None):
+        robot._refuse_multi_dof("identify", "give qd and qdd: they are not central differences of a q with "
+                                "quaternions or (cos, sin) pairs")
     arrays = {}
+    nq = getattr(robot, "nq", robot.dof)
     for name, value in (("q", q), ("tau", tau), ("qd", qd), ("qdd", qdd)):
         if value is None and name in ("qd", "qdd"):
             continue
         x = real_array(value, name)
-        if x.shape != (t.size, robot.dof):
-            raise ValueError(f"{name} has shape {x.shape}, expected ({t.size}, {robot.dof}): one row per time in t")
+        n = nq if name == "q" else robot.dof
+        if x.shape != (t.size, n):
+            raise ValueError(f"{name} has shape {x.shape}, expected ({t.size}, {n}): one row per time in t")
         require_finite(x, name)
         arrays[name] = x
     if np.any(np.diff(t) <= 0.0):
