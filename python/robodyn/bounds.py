@@ -10,7 +10,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import _core
+from . import _core, _multi_dof
 from .robot import Robot
 from .structure import coupling_structure
 
@@ -158,7 +158,7 @@ def coriolis_gain(robot: Robot, q: np.ndarray) -> float:
     the trilinear form u^T S(q, qd) v over unit u, v, qd is sought by alternating maximisation
     (a higher-order power iteration, monotone but local) from each coordinate direction and 2N
     seeded random ones, keeping the best."""
-    robot._refuse_multi_dof("coriolis_gain", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "coriolis_gain", FIXED_BASE)
     return _coriolis_gain(robot, q, _coriolis_starts(robot.dof))[0]
 
 
@@ -240,7 +240,7 @@ def dynamic_bounds(robot: Robot, q_min=None, q_max=None, samples: int = 200, see
     can only miss the extreme, never overshoot it: estimate <= true value (>= for k0).
     Certified bounds (per-body terms, see certified_bounds): true value <= certified (>= for k0).
     """
-    robot._refuse_multi_dof("dynamic_bounds", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "dynamic_bounds", FIXED_BASE)
     lo, hi, free = _box(robot, q_min, q_max)
 
     def eig(q: np.ndarray, k: int) -> np.ndarray:
@@ -300,7 +300,7 @@ def carried_distances(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) -
     grows at most by the half-stroke of a prismatic joint from the centre of the box, where it is
     measured, or by |d_k| for a free one (sum |d_k| <= sqrt(count) ||d||); p_c,b - o_b is fixed in
     body b. A tree without a coordinate map."""
-    robot._refuse_multi_dof("carried_distances", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "carried_distances", FIXED_BASE)
     q = 0.5 * (lo + hi)
     free = np.zeros(robot.dof, dtype=bool) if free is None else free
     _, c, _ = _body_inertias(robot)
@@ -335,7 +335,7 @@ def certified_bounds(robot: Robot, lo: np.ndarray, hi: np.ndarray, free=None) ->
     and ||S(q, qd)|| <= (c["k4"] + c["k5"] ||d|| + c["k5_quadratic"] ||d||^2) ||qd||. An infinite
     value certifies nothing (with a coordinate map and free coordinates, k1..k7 all are).
     """
-    robot._refuse_multi_dof("certified_bounds", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "certified_bounds", FIXED_BASE)
     free = np.zeros(robot.dof, dtype=bool) if free is None else free
     lam_B = np.linalg.eigvalsh(robot.reflected_inertia)
     c = {"k0": max(float(lam_B[0]), 0.0)}

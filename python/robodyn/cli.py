@@ -46,13 +46,11 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from . import _core, analysis, models
+from . import _core, _multi_dof, analysis, models
 from ._names import unknown
 from .errors import ModelWarning
 from .models import example_robots_dir
-from .robot import _MULTI_DOF_KINDS as MULTI_DOF_KINDS
 from .robot import Robot
-from .robot import _configuration_offsets as configuration_offsets
 
 MJCF_SUFFIXES = (".xml", ".mjcf")
 MODEL_SUFFIX = ".robodyn"  # robodyn's binary model format (Robot.save, Robot.load)
@@ -206,8 +204,8 @@ def home(robot):
     if robot.nq == robot.nv:
         return q_one_dof, moved
     q = robot.neutral()
-    multi = robot._multi_dof_coordinates()
-    offsets = configuration_offsets(robot.model)
+    multi = _multi_dof.coordinates(robot.model)
+    offsets = _multi_dof.configuration_offsets(robot.model)
     for i in range(robot.nv):
         if i not in multi:
             q[offsets[i]] = q_one_dof[i]
@@ -264,13 +262,13 @@ def _masses(robot):
     return ["link masses [kg] (fixed links merged)"] + _table(rows)
 
 
-def _multi_dof(robot, q):
+def _multi_dof_joints(robot):
     """The multi-dof joints and the centre of mass at the neutral configuration (a floating base
     has no home but its neutral pose); nothing for a robot of 1-dof joints."""
     if not robot.multi_dof_joints:
         return []
     model = robot.model
-    joints = ", ".join(f"{name} ({MULTI_DOF_KINDS[model.configurations[first]]})"
+    joints = ", ".join(f"{name} ({_multi_dof.KINDS[model.configurations[first]]})"
                        for name, first in zip(model.multi_dof_names, model.multi_dof_first))
     com = ", ".join(_num(x) for x in robot.center_of_mass(robot.neutral()))
     return [f"multi-dof joints: {joints}; q has nq = {robot.nq} entries (quaternions x, y, z, w; planar x, y, "
@@ -377,8 +375,9 @@ def summary(robot, label, bounds=True, source=("built-in", None)):
     sizes = f" (nq = {robot.nq}, nv = {robot.nv})" if robot.nq != robot.nv else ""
     header = (f"{robot.name or label}: {robot.dof} dof{sizes}, total mass {_num(robot.total_mass)} kg, "
               f"gravity ({', '.join(_num(x) for x in robot.gravity)}) m/s^2, end effector '{robot.end_effector}'")
-    sections = [[header], _multi_dof(robot, q), _joints(robot, q), _masses(robot), _leaves(robot, tree),
-                _friction(robot, kind), _home(robot, q, moved), _dynamics(robot, q), _structure(robot)] + ([_bounds(robot)] if bounds else [])
+    sections = [[header], _multi_dof_joints(robot), _joints(robot, q), _masses(robot), _leaves(robot, tree),
+                _friction(robot, kind), _home(robot, q, moved), _dynamics(robot, q),
+                _structure(robot)] + ([_bounds(robot)] if bounds else [])
     return "\n\n".join("\n".join(lines) for lines in sections if lines)
 
 

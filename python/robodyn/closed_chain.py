@@ -19,7 +19,7 @@ from typing import Any, Optional, Sequence
 
 import numpy as np
 
-from . import _core
+from . import _core, _multi_dof
 from ._arrays import real_array, require_finite, samples
 from ._names import unknown
 from ._system import System
@@ -68,8 +68,8 @@ class ClosedChainRobot(System):
     def __init__(self, tree: Any, loops: Sequence, actuated: Optional[Sequence] = None,
                  q_guess: Any = None, alpha: float = 10.0, beta: float = 10.0, tolerance: float = 1e-12,
                  max_iterations: int = 50) -> None:
-        tree._refuse_multi_dof("ClosedChainRobot", "the loop closure solves for the tree's coordinates by Newton "
-                               "steps q + dq, which do not keep a quaternion or (cos, sin) pair of unit norm")
+        _multi_dof.refuse(tree.model, "ClosedChainRobot", "the loop closure solves for the tree's coordinates by "
+                          "Newton steps q + dq, which do not keep a quaternion or (cos, sin) pair of unit norm")
         model = tree.model
         constraints = [self._loop(model, loop, k) for k, loop in enumerate(loops)]
         indices = self._actuated(tree, actuated)

@@ -20,7 +20,7 @@ from typing import Any, Callable, NamedTuple, Optional
 
 import numpy as np
 
-from . import _core
+from . import _core, _multi_dof
 from ._arrays import finite_vector, per_joint, real_array, require_finite
 from ._motors import gear_ratios, rotor_bodies
 from ._system import System
@@ -76,8 +76,8 @@ class ElasticJointRobot(System):
 
     def __init__(self, robot: Robot, stiffness: Any, motor_inertia: Any, damping: Any = None, model: str = "reduced",
                  gear_ratio: Any = None, rotor_mass: Any = None, rotor_transverse_inertia: Any = None) -> None:
-        robot._refuse_multi_dof("ElasticJointRobot", "each coordinate gets a motor behind a spring, and the "
-                                "coordinates of a multi-dof joint have none")
+        _multi_dof.refuse(robot.model, "ElasticJointRobot", "each coordinate gets a motor behind a spring, and the "
+                          "coordinates of a multi-dof joint have none")
         N = robot.dof
         K = per_joint(stiffness, "stiffness", N)
         B = per_joint(motor_inertia, "motor_inertia", N)

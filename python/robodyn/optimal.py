@@ -33,7 +33,7 @@ from typing import Any, Optional
 import numpy as np
 import scipy.sparse as sp
 
-from . import time_scaling, trajectory as _trajectory
+from . import _multi_dof, time_scaling, trajectory as _trajectory
 from ._arrays import configuration, positive
 from ._casadi import nlp_callback
 from .robot import Robot
@@ -506,7 +506,7 @@ def minimum_time(robot: Robot, q_start: Any, q_goal: Any, tau_max: Any, tau_min:
     RuntimeWarning when IPOPT stops without converging, or when the mesh does not resolve the
     motion (the torque between the samples beyond the limits).
     """
-    robot._refuse_multi_dof("minimum_time", INTERPOLATED)
+    _multi_dof.refuse(robot.model, "minimum_time", INTERPOLATED)
     upper, lower = _limits(robot, tau_max, tau_min)
     if not (np.all(np.isfinite(upper)) and np.all(np.isfinite(lower))):
         raise ValueError(f"minimum_time needs finite torque limits, got tau_max {upper}, tau_min {lower}")
@@ -566,7 +566,7 @@ def minimum_energy(robot: Robot, q_start: Any, q_goal: Any, duration: float, tau
     non-convex under gravity (swinging motions): the result is a local minimum. Light distal
     links (a wrist) make fast motions cheap: without velocity limits the optimizer may exploit
     the samples (a RuntimeWarning says so), then give qd_max or more nodes."""
-    robot._refuse_multi_dof("minimum_energy", INTERPOLATED)
+    _multi_dof.refuse(robot.model, "minimum_energy", INTERPOLATED)
     T = positive(duration, "duration")
     upper, lower = _limits(robot, tau_max, tau_min)
     W = _weight(R, robot.dof)
@@ -612,7 +612,7 @@ def energy(robot: Robot, traj: _trajectory.Trajectory, R: Optional[Any] = None, 
     """E = int_0^T tau^T R tau dt along a trajectory, tau its inverse dynamics (R symmetric positive
     semi-definite, default the identity): 4-point Gauss-Legendre on `subdivisions` equal parts of each smooth piece of it
     (exact for polynomial torques up to degree 3, e.g. a 1-dof rotor on a cubic)."""
-    robot._refuse_multi_dof("energy", INTERPOLATED)
+    _multi_dof.refuse(robot.model, "energy", INTERPOLATED)
     if int(subdivisions) != subdivisions or subdivisions < 1:
         raise ValueError(f"subdivisions must be an integer >= 1, got {subdivisions}")
     return _dense_energy(robot, traj, _weight(R, robot.dof, definite=False), int(subdivisions))[0]

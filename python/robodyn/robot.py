@@ -17,7 +17,7 @@ from typing import Any, Callable, NamedTuple, Optional, Sequence
 
 import numpy as np
 
-from . import _core, _mjcf, _wrenches
+from . import _core, _mjcf, _multi_dof, _wrenches
 from . import parallel as _parallel
 from . import task_space as _task_space
 from ._arrays import finite_vector, per_joint, real_array, samples
@@ -91,30 +91,6 @@ class LinearizationTerms(NamedTuple):
     C1: np.ndarray  # dc/dq at (q_d, qd_d)
     C2: np.ndarray  # dtau/dqd: dc/dqd, plus the friction slopes when friction is set
     D: np.ndarray   # dtau/dq = G + C1 + d(M qdd_d)/dq
-
-
-_MULTI_DOF_NV = {_core.JointConfiguration.FreeFlyer: 6, _core.JointConfiguration.Spherical: 3,
-                 _core.JointConfiguration.Planar: 3}
-_MULTI_DOF_KINDS = {_core.JointConfiguration.FreeFlyer: "floating", _core.JointConfiguration.Spherical: "spherical",
-                    _core.JointConfiguration.Planar: "planar"}
-_CONFIGURATION_NQ = {_core.JointConfiguration.Scalar: 1, _core.JointConfiguration.FreeFlyer: 7,
-                     _core.JointConfiguration.Spherical: 4, _core.JointConfiguration.Planar: 4,
-                     _core.JointConfiguration.Rigid: 0}
-
-
-def _configuration_offsets(model: _core.Model) -> np.ndarray:
-    """The offset in q of each body's configuration entries (Data's idx_q)."""
-    sizes = [_CONFIGURATION_NQ[c] for c in model.configurations]
-    return np.concatenate([[0], np.cumsum(sizes[:-1])]).astype(int) if sizes else np.zeros(0, dtype=int)
-
-
-def _unit(rng: np.random.Generator, n: int) -> np.ndarray:
-    """A point uniform on the unit sphere S^(n-1): a normalized standard normal n-vector."""
-    while True:
-        x = rng.standard_normal(n)
-        norm = np.linalg.norm(x)
-        if norm > 1e-8:
-            return x / norm
 
 
 def _transform(origin: Any) -> Any:
@@ -406,22 +382,6 @@ class Robot(System):
         robot of revolute and prismatic joints only)."""
         return list(self._model.multi_dof_names)
 
-    def _multi_dof_coordinates(self) -> dict:
-        """{coordinate index: the name of its multi-dof joint} for the nv coordinates of those joints."""
-        model, owner = self._model, {}
-        for first, name in zip(model.multi_dof_first, model.multi_dof_names):
-            owner.update({i: name for i in range(first, first + _MULTI_DOF_NV[model.configurations[first]])})
-        return owner
-
-    def _refuse_multi_dof(self, where: str, why: str) -> None:
-        """ValueError naming the robot's first multi-dof joint when it has one: `where` does not
-        apply to such joints because `why`."""
-        if self._model.multi_dof_first:
-            first = self._model.multi_dof_first[0]
-            kind = _MULTI_DOF_KINDS[self._model.configurations[first]]
-            raise ValueError(f"{where}: joint '{self._model.multi_dof_names[0]}' is a {kind} joint (nq = "
-                             f"{self.nq} != nv = {self.nv}); {why}")
-
     # ---- the configuration space (docs/math.md, "Multi-dof joints") ----
     # q has nq entries, velocities nv; on revolute and prismatic joints q (+) v = q + v
 
@@ -486,7 +446,7 @@ class Robot(System):
         rng = np.random.default_rng(rng)
         model, limits = self._model, self._model.limits
         q = self.neutral()
-        for i, (kind, iq) in enumerate(zip(model.configurations, _configuration_offsets(model))):
+        for i, (kind, iq) in enumerate(zip(model.configurations, _multi_dof.configuration_offsets(model))):
             if kind == _core.JointConfiguration.Scalar:
                 span = np.pi if model.joint_types[i] == _core.JointType.Revolute else 1.0
                 lo, hi = limits[i].lower, limits[i].upper
@@ -495,9 +455,9 @@ class Robot(System):
                 q[iq] = rng.uniform(lo, hi)
             elif kind == _core.JointConfiguration.FreeFlyer:
                 q[iq:iq + 3] = rng.uniform(-1.0, 1.0, 3)
-                q[iq + 3:iq + 7] = _unit(rng, 4)
+                q[iq + 3:iq + 7] = _multi_dof.unit(rng, 4)
             elif kind == _core.JointConfiguration.Spherical:
-                q[iq:iq + 4] = _unit(rng, 4)
+                q[iq:iq + 4] = _multi_dof.unit(rng, 4)
             elif kind == _core.JointConfiguration.Planar:
                 theta = rng.uniform(-np.pi, np.pi)
                 q[iq:iq + 4] = [*rng.uniform(-1.0, 1.0, 2), np.cos(theta), np.sin(theta)]
@@ -650,7 +610,7 @@ class Robot(System):
         rotors' mass and transverse inertia. The robot keeps its N coordinates; its motors, if
         any, are not copied (the rotor bodies replace their B_m), its friction is.
         """
-        self._refuse_multi_dof("with_rotor_bodies", "a rotor turns with one revolute or prismatic coordinate")
+        _multi_dof.refuse(self._model, "with_rotor_bodies", "a rotor turns with one revolute or prismatic coordinate")
         return Robot.from_model(rotor_bodies(self._model, self.joint_names, rotor_inertia, gear_ratio, rotor_mass,
                                              rotor_transverse_inertia, _core.RotorCoordinates.Rigid))
 
@@ -665,7 +625,7 @@ class Robot(System):
         theta_m = Gamma q, and rotor_inertia and gear_ratio per motor.
         """
         rows = list(range(self.dof)) if joints is None else [self._coordinate(j, "joints") for j in joints]
-        multi = self._multi_dof_coordinates()
+        multi = _multi_dof.coordinates(self._model)
         for i in rows:
             if i in multi:
                 raise ValueError(f"set_motors: coordinate '{self.joint_names[i]}' belongs to the multi-dof joint "
@@ -683,8 +643,8 @@ class Robot(System):
 
         rotor_inertia: I_m per motor (scalar or (N,)); None keeps those of set_motors.
         """
-        self._refuse_multi_dof("set_transmission", "Gamma (N, N) puts a motor on every coordinate, and the coordinates "
-                               "of a multi-dof joint have none; use set_motors(..., joints=...)")
+        _multi_dof.refuse(self._model, "set_transmission", "Gamma (N, N) puts a motor on every coordinate, and the "
+                          "coordinates of a multi-dof joint have none; use set_motors(..., joints=...)")
         G = real_array(Gamma, "Gamma")
         if G.shape != (self.dof, self.dof):
             raise ValueError(f"Gamma has shape {G.shape}, expected ({self.dof}, {self.dof})")
@@ -786,8 +746,8 @@ class Robot(System):
         refinement (L-BFGS-B, central-difference gradients) from the best three samples of each
         extreme. A narrow extremum can be missed; more samples search harder.
         """
-        self._refuse_multi_dof("motor_side", "it searches a box of revolute and prismatic coordinates, which a "
-                               "quaternion or (cos, sin) pair is not")
+        _multi_dof.refuse(self._model, "motor_side", "it searches a box of revolute and prismatic coordinates, which "
+                          "a quaternion or (cos, sin) pair is not")
         inertia = None
         if q is not None:
             inertia = self._motor_side_inertia(np.atleast_2d(q))
@@ -825,7 +785,7 @@ class Robot(System):
         """The friction `levels` ({name: value}) and `kinds` with zeros and "static" on the
         coordinates of multi-dof joints, where a scalar level does not reach; ValueError for a
         level or a LuGre kind given there (friction acts on revolute and prismatic joints only)."""
-        multi = self._multi_dof_coordinates()
+        multi = _multi_dof.coordinates(self._model)
         if not multi:
             return tuple(levels.values()), kinds
         out = []
@@ -1206,8 +1166,8 @@ class Robot(System):
         dJ/dt comes from jdot(q, qd) when given, else by a complex step of f (exact to rounding for a
         complex-safe f; checked). See robodyn.task_space.coordinate_change.
         """
-        self._refuse_multi_dof("coordinate_change", "p = f(q) needs a square J = df/dq and moves q along qd, and q "
-                               "(nq) and qd (nv) differ in size")
+        _multi_dof.refuse(self._model, "coordinate_change", "p = f(q) needs a square J = df/dq and moves q along qd, "
+                          "and q (nq) and qd (nv) differ in size")
         return _task_space.coordinate_change(self, f, q, qd, jdot, max_condition)
 
     # ---- derivatives and linearization (docs/math.md §4) ----

@@ -18,6 +18,7 @@ from typing import Optional
 
 import numpy as np
 
+from . import _multi_dof
 from ._names import unknown
 from .robot import Robot
 
@@ -39,7 +40,7 @@ FIXED_BASE = ("the structure is read from the derivatives in each revolute or pr
 def generic_configurations(robot: Robot, samples: int = 8, seed: int = 0) -> np.ndarray:
     """`samples` random configurations (samples, N): revolute coordinates uniform over a full turn,
     prismatic ones within their limits (or within +-1 m without limits)."""
-    robot._refuse_multi_dof("generic_configurations", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "generic_configurations", FIXED_BASE)
     rng = np.random.default_rng(seed)
     lo, hi = robot.limits.lower, robot.limits.upper
     prismatic = np.array([t == "prismatic" for t in robot.joint_types])
@@ -115,7 +116,7 @@ def coupling_structure(robot: Robot, samples: int = 8, seed: int = 0) -> Couplin
     configurations that are merely close to a zero of a derivative. Rotors (set_motors,
     with_rotor_bodies) and coordinate maps need no special case: they are part of M.
     """
-    robot._refuse_multi_dof("coupling_structure", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "coupling_structure", FIXED_BASE)
     Q = generic_configurations(robot, samples, seed)
     M = robot.mass_matrix(Q)
     dM = mass_matrix_partials(robot, Q)
@@ -168,7 +169,7 @@ def gravity_structure(robot: Robot, samples: int = 8, seed: int = 0) -> GravityS
     scale that does not shrink when gravity is balanced: a balanced robot has g = 0 up to
     round-off and every g_i is reported zero.
     """
-    robot._refuse_multi_dof("gravity_structure", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "gravity_structure", FIXED_BASE)
     Q = generic_configurations(robot, samples, seed)
     tol = RELATIVE_TOLERANCE * gravity_scale(robot, Q)
     dependent = np.abs(gravity_partials(robot, Q)).max(axis=0) > tol  # [k, i]
@@ -200,7 +201,7 @@ def carried_moment(robot: Robot, link: str, q: np.ndarray) -> np.ndarray:
     (3,) in the frame of `link` at q. Column i of the CoM Jacobian of body b is a x (p_b - o) where
     joint i carries b and 0 elsewhere, so that a x w = sum_b m_b J_b e_i and w = (a x w) x a; the
     robot is not changed (batches may run in other threads)."""
-    robot._refuse_multi_dof("carried_moment", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "carried_moment", FIXED_BASE)
     i = robot.body_names.index(link)
     a = _joint_axis(robot, q, i)
     P = robot.inertial_parameters().reshape(-1, 10)  # m_b, m_b c_b (CoM c_b in the frame of body b), ...
@@ -226,7 +227,7 @@ def counterweight(robot: Robot, link: str, direction=None, distance: Optional[fl
     must be fixed in the link's frame (checked at `samples` random configurations): balance the
     links carried first, from the tip back. Tree models without a coordinate map only.
     """
-    robot._refuse_multi_dof("counterweight", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "counterweight", FIXED_BASE)
     if (distance is None) == (mass is None):
         raise ValueError("counterweight: give exactly one of distance and mass")
     if robot.model.has_coordinate_map:
@@ -283,7 +284,7 @@ def parallelogram_decoupled(robot: Robot, samples: int = 8, seed: int = 0) -> Pa
     amplitudes below RELATIVE_TOLERANCE gravity_scale (as in coupling_structure and
     gravity_structure).
     """
-    robot._refuse_multi_dof("parallelogram_decoupled", FIXED_BASE)
+    _multi_dof.refuse(robot.model, "parallelogram_decoupled", FIXED_BASE)
     if robot.dof != 2:
         raise ValueError(f"parallelogram_decoupled: needs a 2-coordinate arm, got {robot.dof} coordinates")
     M0, g0 = robot.mass_matrix(np.zeros(2)), robot.gravity_torque(np.zeros(2))

@@ -461,7 +461,7 @@ def refusals(robot):
 @pytest.mark.parametrize("name", sorted(refusals(build(1)[0])))
 def test_what_assumes_one_dof_coordinates_refuses_naming_the_joint(name):
     robot, _ = build(1)
-    with pytest.raises(ValueError, match=rf"{name}.*'b0_joint'"):
+    with pytest.raises(ValueError, match=rf"{name.removeprefix('random_')}.*'b0_joint'"):
         refusals(robot)[name]()
 
 

@@ -42,6 +42,7 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 
+from .. import _multi_dof
 from .._arrays import positive, real_array, require_finite
 from .._casadi import nlp_callback
 from ..robot import Robot
@@ -445,6 +446,7 @@ def _design(robot: Robot, duration: Any, harmonics: Any, base_frequency: Any, fr
     """(design, duration), the inputs checked."""
     if not isinstance(robot, Robot):
         raise ValueError(f"robot must be a robodyn.Robot, got {type(robot).__name__}")
+    _multi_dof.refuse(robot.model, "excitation", FOURIER)
     if criterion not in CRITERIA:
         raise ValueError(f"criterion {criterion!r} is not one of {list(CRITERIA)}")
     duration = positive(duration, "duration")
@@ -478,7 +480,6 @@ def random_excitation(robot: Robot, duration: float, harmonics: int = 5, base_fr
     to rest at t = 0; q0 is the middle of each joint's range; each joint is scaled to touch its
     tightest position, velocity or acceleration limit at the samples, then all together shrunk in
     5 % steps until the effort is within its limits. Arguments as for excitation()."""
-    robot._refuse_multi_dof("random_excitation", FOURIER)
     design, duration = _design(robot, duration, harmonics, base_frequency, friction, motors, samples,
                                (q_lower, q_upper, qd_max, qdd_max, tau_max))
     return design.excitation(design.random(seed), duration, {"seed": seed})
@@ -511,7 +512,6 @@ def excitation(robot: Robot, duration: float, harmonics: int = 5, base_frequency
     convergence, or after max_iter iterations (with a RuntimeWarning); progress: a tqdm bar over
     its iterations. The result's condition is cond(W), which is not optimized itself (it is not
     smooth), and log_det is log det A whatever the criterion."""
-    robot._refuse_multi_dof("excitation", FOURIER)
     max_iter = _integer(max_iter, "max_iter", 1)
     tol = positive(tol, "tol")
     design, duration = _design(robot, duration, harmonics, base_frequency, friction, motors, samples,

@@ -18,6 +18,7 @@ from typing import Any, NamedTuple, Optional
 import numpy as np
 import scipy.linalg
 
+from .. import _multi_dof
 from .._arrays import real_array, require_finite
 from . import _physical, _signals
 from ._base import TOLERANCE, BaseParameters, base_parameters, friction_names, unseen
@@ -121,8 +122,8 @@ def _trajectory(robot: Any, t: Any, q: Any, tau: Any, qd: Any, qdd: Any) -> tupl
     if (qd is None) != (qdd is None):
         raise ValueError("identify: give both qd and qdd, or neither (then they are derived from q)")
     if qd is None and getattr(robot, "multi_dof_joints", None):
-        robot._refuse_multi_dof("identify", "give qd and qdd: they are not central differences of a q with "
-                                "quaternions or (cos, sin) pairs")
+        _multi_dof.refuse(robot.model, "identify", "give qd and qdd: they are not central differences of a q "
+                          "with quaternions or (cos, sin) pairs")
     arrays = {}
     nq = getattr(robot, "nq", robot.dof)
     for name, value in (("q", q), ("tau", tau), ("qd", qd), ("qdd", qdd)):
