@@ -42,6 +42,7 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 
+from .. import _multi_dof
 from .._arrays import positive, real_array, require_finite
 from .._casadi import nlp_callback
 from ..robot import Robot
@@ -445,6 +446,7 @@ def _design(robot: Robot, duration: Any, harmonics: Any, base_frequency: Any, fr
     """(design, duration), the inputs checked."""
     if not isinstance(robot, Robot):
         raise ValueError(f"robot must be a robodyn.Robot, got {type(robot).__name__}")
+    _multi_dof.refuse(robot.model, "excitation", FOURIER)
     if criterion not in CRITERIA:
         raise ValueError(f"criterion {criterion!r} is not one of {list(CRITERIA)}")
     duration = positive(duration, "duration")
@@ -462,6 +464,11 @@ def _design(robot: Robot, duration: Any, harmonics: Any, base_frequency: Any, fr
     t = (np.arange(samples) + 0.5) / (samples * frequency)
     base = base_parameters(robot, friction=friction, motors=motors)
     return _Design(robot, t, harmonics, frequency, base, (friction, motors), bounds, criterion), duration
+
+
+#: Why excitation trajectories refuse multi-dof joints: each coordinate is a Fourier series, which
+#: a quaternion or a planar (cos, sin) pair of unit norm is not.
+FOURIER = "each coordinate of q is a Fourier series, and a quaternion or (cos, sin) pair must keep unit norm"
 
 
 def random_excitation(robot: Robot, duration: float, harmonics: int = 5, base_frequency: Optional[float] = None,
