@@ -6,6 +6,7 @@
 
 #include "robodyn/checks.hpp"
 #include "robodyn/rnea.hpp"
+#include "joint.hpp"
 
 namespace robodyn {
 namespace {
@@ -24,7 +25,55 @@ void check_gains(const MatrixXd& Kp, const MatrixXd& Kd, Eigen::Index N) {
   check_gain("Kd", Kd, N);
 }
 
+// 0, 1, ..., n - 1 shifted by `offset`
+Eigen::VectorXi range(Eigen::Index n, Eigen::Index offset = 0) {
+  return Eigen::VectorXi::LinSpaced(n, static_cast<int>(offset), static_cast<int>(offset + n - 1));
+}
+
+// The entry of q that holds coordinate i, a coordinate of a 1-dof joint (else std::invalid_argument
+// naming `who` and the joint)
+int position_index(const Model& model, int i, const char* who) {
+  if (!model.has_multi_dof_joints()) return i;
+  if (model.configuration[i] != JointConfiguration::Scalar) {
+    const int first = detail::joint_first_body(model, i);
+    const auto k = std::find(model.multi_dof_first.begin(), model.multi_dof_first.end(), first) -
+                   model.multi_dof_first.begin();
+    throw std::invalid_argument(std::string(who) + " acts on coordinates of 1-dof joints; the actuated coordinate '" +
+                                model.coordinate_names[i] + "' belongs to the multi-dof joint '" +
+                                model.multi_dof_names[k] + "': choose other actuated coordinates");
+  }
+  int iq = 0;
+  for (int j = 0; j < i; ++j) iq += detail::joint_nq(model.configuration[j]);
+  return iq;
+}
+
 }  // namespace
+
+std::vector<int> default_actuated(const Model& model) {
+  std::vector<bool> floating(model.nv(), false);
+  for (int first : model.multi_dof_first)
+    if (model.configuration[first] == JointConfiguration::FreeFlyer)
+      for (int c = 0; c < 6; ++c) floating[first + c] = true;
+  std::vector<int> actuated;
+  for (int i = 0; i < model.nv(); ++i)
+    if (!floating[i]) actuated.push_back(i);
+  return actuated;
+}
+
+void check_actuated(const Model& model, const std::vector<int>& actuated) {
+  for (std::size_t k = 0; k < actuated.size(); ++k)
+    if (actuated[k] < 0 || actuated[k] >= model.nv() || (k > 0 && actuated[k] <= actuated[k - 1]))
+      throw std::invalid_argument("the actuated coordinates must be indices in [0, " + std::to_string(model.nv()) +
+                                  ") increasing strictly, got " + std::to_string(actuated[k]) + " at position " +
+                                  std::to_string(k));
+}
+
+MatrixXd selection_matrix(const Model& model, const std::vector<int>& actuated) {
+  check_actuated(model, actuated);
+  MatrixXd S = MatrixXd::Zero(static_cast<Eigen::Index>(actuated.size()), model.nv());
+  for (std::size_t k = 0; k < actuated.size(); ++k) S(static_cast<Eigen::Index>(k), actuated[k]) = 1.0;
+  return S;
+}
 
 SampledSignal::SampledSignal(const VectorXd& times, const MatrixXd& values, Interpolation interpolation)
     : times_(times), values_(values), interpolation_(interpolation) {
@@ -64,33 +113,50 @@ const VectorXd& OpenLoop::torque(double t, const ConstVectorRef&) {
 }
 
 PD::PD(const MatrixXd& Kp, const MatrixXd& Kd, const VectorXd& q_ref)
-    : Kp_(Kp), Kd_(Kd), q_ref_(q_ref), error_(q_ref.size()), tau_(q_ref.size()) {
+    : Kp_(Kp), Kd_(Kd), q_ref_(q_ref), error_(q_ref.size()), tau_(q_ref.size()), q_index_(range(q_ref.size())),
+      qd_index_(range(q_ref.size(), q_ref.size())), q_(q_ref.size()), qd_(q_ref.size()) {
   check_gains(Kp, Kd, q_ref.size());
   diagonal_ = Kp.isDiagonal(0.0) && Kd.isDiagonal(0.0);
   kp_ = Kp.diagonal();
   kd_ = Kd.diagonal();
 }
 
+PD::PD(const Model& model, const std::vector<int>& actuated, const MatrixXd& Kp, const MatrixXd& Kd,
+       const VectorXd& q_ref)
+    : PD(Kp, Kd, q_ref) {
+  check_actuated(model, actuated);
+  check_size("q_ref (one entry per actuated coordinate)", q_ref.size(), static_cast<Eigen::Index>(actuated.size()));
+  for (std::size_t k = 0; k < actuated.size(); ++k) {
+    q_index_[static_cast<Eigen::Index>(k)] = position_index(model, actuated[k], "PD");
+    qd_index_[static_cast<Eigen::Index>(k)] = model.nq() + actuated[k];
+  }
+}
+
 const VectorXd& PD::torque(double, const ConstVectorRef& x) {
-  const Eigen::Index N = q_ref_.size();
-  error_ = q_ref_ - x.head(N);
+  q_ = x(q_index_);
+  qd_ = x(qd_index_);
+  error_ = q_ref_ - q_;
   if (diagonal_) {  // joint by joint, the common case
-    tau_ = kp_.cwiseProduct(error_) - kd_.cwiseProduct(x.segment(N, N));
+    tau_ = kp_.cwiseProduct(error_) - kd_.cwiseProduct(qd_);
     return tau_;
   }
   tau_.noalias() = Kp_ * error_;
-  tau_.noalias() -= Kd_ * x.segment(N, N);
+  tau_.noalias() -= Kd_ * qd_;
   return tau_;
 }
 
 PDGravity::PDGravity(const Model& model, const MatrixXd& Kp, const MatrixXd& Kd, const VectorXd& q_ref)
-    : PD(Kp, Kd, q_ref), model_(&model), data_(model) {
-  check_size("q_ref", q_ref.size(), model.dof());
-}
+    : PDGravity(model, default_actuated(model), Kp, Kd, q_ref) {}
+
+PDGravity::PDGravity(const Model& model, const std::vector<int>& actuated, const MatrixXd& Kp, const MatrixXd& Kd,
+                     const VectorXd& q_ref)
+    : PD(model, actuated, Kp, Kd, q_ref), model_(&model), data_(model),
+      actuated_(Eigen::Map<const Eigen::VectorXi>(actuated.data(), static_cast<Eigen::Index>(actuated.size()))) {}
 
 const VectorXd& PDGravity::torque(double t, const ConstVectorRef& x) {
   PD::torque(t, x);
-  tau_ += gravity_torque(*model_, data_, x.head(q_ref_.size()));
+  const VectorXd& g = gravity_torque(*model_, data_, x.head(model_->nq()));
+  tau_ += g(actuated_);
   return tau_;
 }
 
@@ -98,6 +164,7 @@ ComputedTorque::ComputedTorque(const Model& model, const MatrixXd& Kp, const Mat
                                const MatrixXd& q_d, const MatrixXd& qd_d, const MatrixXd& qdd_d)
     : model_(&model), data_(model), Kp_(Kp), Kd_(Kd), q_d_(times, q_d), qd_d_(times, qd_d), qdd_d_(times, qdd_d),
       q_ref_(model.dof()), qd_ref_(model.dof()), v_(model.dof()) {
+  detail::refuse_multi_dof(model, "ComputedTorque");
   check_gains(Kp, Kd, model.dof());
   check_size("the reference q_d columns", q_d.cols(), model.dof());
   check_size("the reference qd_d columns", qd_d.cols(), model.dof());

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "format.hpp"
+#include "joint.hpp"
+#include "robodyn/configuration.hpp"
 #include "robodyn/momentum.hpp"
 
 namespace robodyn {
@@ -307,10 +309,13 @@ VectorXd output_times(double t_final, double dt) {
 SimulationResult simulate(const RigidSystem& system, const ConstVectorRef& x0, const ConstVectorRef& times,
                           Controller& controller, const SimulationOptions& options) {
   check_input(system, x0, times, options);
+  detail::check_configuration(system.model(), x0.head(system.model().nq()));
   if (options.external_forces) return simulate_forced(system, x0, times, controller, options);
   auto* law = dynamic_cast<PDGravity*>(&controller);
-  // the very model simulated (an estimate's g(q) does not cancel), at every stage, unclipped
-  if (law && &law->model() == &system.model() && options.effort.size() == 0 && options.control_period == 0.0)
+  // the very model simulated (an estimate's g(q) does not cancel), fully actuated (S g = g), at every
+  // stage, unclipped
+  if (law && &law->model() == &system.model() && law->fully_actuated() &&
+      system.input_size() == system.model().nv() && options.effort.size() == 0 && options.control_period == 0.0)
     return simulate_gravity_compensated(system, x0, times, *law, options);
   return simulate_loop(system, x0, times, controller, options);
 }
@@ -333,6 +338,7 @@ SimulationResult simulate(const ElasticSystem& system, const ConstVectorRef& x0,
 SimulationResult simulate(const ClosedChainSystem& system, const ConstVectorRef& x0, const ConstVectorRef& times,
                           Controller& controller, const SimulationOptions& options) {
   check_input(system, x0, times, options);
+  detail::refuse_multi_dof(system.chain().model(), "the simulation of closed chains");
   refuse_external_forces(options, "closed chains");
   return simulate_loop(system, x0, times, controller, options);
 }

@@ -117,20 +117,31 @@ void bind_controllers(py::module_& m) {
                              zero_order_hold ? Interpolation::ZeroOrderHold : Interpolation::Linear);
            }),
            "times"_a, "tau"_a, "zero_order_hold"_a = false);
-  py::class_<PD, Controller>(m, "PD", "tau = Kp (q_ref - q) - Kd qd.")
+  py::class_<PD, Controller>(m, "PD", "u = Kp (q_ref - q) - Kd qd.")
       .def(py::init([](const Array& Kp, const Array& Kd, const Array& q_ref) {
              check_array(q_ref, "q_ref", {-1});
              const Index N = q_ref.shape(0);
              return PD(matrix_arg(Kp, "Kp", N, N), matrix_arg(Kd, "Kd", N, N), Vector(q_ref.data(), N));
            }),
-           "Kp"_a, "Kd"_a, "q_ref"_a);
-  py::class_<PDGravity, PD>(m, "PDGravity", "tau = Kp (q_ref - q) - Kd qd + g(q).")
-      .def(py::init([](const Model& model, const Array& Kp, const Array& Kd, const Array& q_ref) {
-             const Index N = model.dof();
-             return PDGravity(model, matrix_arg(Kp, "Kp", N, N), matrix_arg(Kd, "Kd", N, N),
-                              vector_arg(q_ref, "q_ref", N));
+           "Kp"_a, "Kd"_a, "q_ref"_a, "On x = [q (N), qd (N), ...], N = q_ref.size.")
+      .def(py::init([](const Model& model, const std::vector<int>& actuated, const Array& Kp, const Array& Kd,
+                       const Array& q_ref) {
+             const auto nu = static_cast<Index>(actuated.size());
+             return PD(model, actuated, matrix_arg(Kp, "Kp", nu, nu), matrix_arg(Kd, "Kd", nu, nu),
+                       vector_arg(q_ref, "q_ref", nu));
            }),
-           "model"_a, "Kp"_a, "Kd"_a, "q_ref"_a, py::keep_alive<1, 2>());
+           "model"_a, "actuated"_a, "Kp"_a, "Kd"_a, "q_ref"_a,
+           "On the actuated coordinates (indices in v, 1-dof joints) of x = [q (nq), v (nv), ...].");
+  py::class_<PDGravity, PD>(m, "PDGravity", "u = Kp (q_ref - q) - Kd qd + S g(q) on the actuated coordinates.")
+      .def(py::init([](const Model& model, const Array& Kp, const Array& Kd, const Array& q_ref,
+                       const std::optional<std::vector<int>>& actuated) {
+             const std::vector<int> a = actuated ? *actuated : default_actuated(model);
+             const auto nu = static_cast<Index>(a.size());
+             return PDGravity(model, a, matrix_arg(Kp, "Kp", nu, nu), matrix_arg(Kd, "Kd", nu, nu),
+                              vector_arg(q_ref, "q_ref", nu));
+           }),
+           "model"_a, "Kp"_a, "Kd"_a, "q_ref"_a, "actuated"_a = py::none(), py::keep_alive<1, 2>(),
+           "actuated: indices in v (default: default_actuated(model)).");
   py::class_<ComputedTorque, Controller>(
       m, "ComputedTorque",
       "tau = rnea(q, qd, qdd_d + Kd (qd_d - qd) + Kp (q_d - q)), the reference interpolated linearly.")
@@ -159,6 +170,12 @@ void bind_controllers(py::module_& m) {
 
 void bind_simulation(py::module_& m) {
   bind_controllers(m);
+  m.def("default_actuated", &default_actuated, "model"_a,
+        "The actuated coordinates by default (indices in v): all but the six of each free-flyer joint.");
+  m.def(
+      "selection_matrix",
+      [](const Model& model, const std::vector<int>& actuated) { return to_array(selection_matrix(model, actuated)); },
+      "model"_a, "actuated"_a, "S (nu, nv): the rows of the identity at the actuated coordinates, tau = S^T u.");
   const char* doc =
       "Integrates from t = 0, x0 to every time of t_eval under control (a Controller, or a Python function "
       "f(t, x) -> tau called at every stage with the GIL). method 'rk4' (steps of at most dt) or 'rk45' "
@@ -171,17 +188,21 @@ void bind_simulation(py::module_& m) {
       [](const Model& model, const Array& x0, const Array& t_eval, const py::object& control, const std::string& method,
          double dt, double rtol, double atol, double max_step, long max_steps, const std::optional<Array>& effort,
          const std::optional<py::function>& progress, double control_period,
-         const std::optional<py::function>& external_forces, Reference reference) {
+         const std::optional<py::function>& external_forces, Reference reference,
+         const std::optional<std::vector<int>>& actuated) {
         SimulationOptions options =
             options_arg(method, dt, rtol, atol, max_step, max_steps, effort, progress, control_period);
         if (external_forces) options.external_forces = python_forces(*external_forces, reference);
-        return simulate_system(RigidSystem(model), x0, t_eval, control, options);
+        const RigidSystem system = actuated ? RigidSystem(model, *actuated) : RigidSystem(model);
+        return simulate_system(system, x0, t_eval, control, options);
       },
       "model"_a, "x0"_a, "t_eval"_a, "control"_a, "method"_a, "dt"_a, "rtol"_a, "atol"_a, "max_step"_a,
       "max_steps"_a, "effort"_a = py::none(), "progress"_a = py::none(), "control_period"_a = 0.0,
       "external_forces"_a = py::none(),
-      py::arg_v("reference", Reference::LocalWorldAligned, "Reference.LocalWorldAligned"),
-      (std::string(doc) + " Rigid: x = [q, qd] (+ the LuGre states z). external_forces: f(t, x) -> (frames (K,), "
+      py::arg_v("reference", Reference::LocalWorldAligned, "Reference.LocalWorldAligned"), "actuated"_a = py::none(),
+      (std::string(doc) + " Rigid: x = [q (nq), v (nv)] (+ the LuGre states z), multi-dof joints on their manifold "
+                          "(Munthe-Kaas); the inputs u drive the coordinates `actuated` (indices in v; default: "
+                          "default_actuated(model)), tau = S^T u. external_forces: f(t, x) -> (frames (K,), "
                           "wrenches (K, 6)), the environment's wrenches in `reference`, at every stage.").c_str());
   m.def(
       "simulate_momentum",

@@ -2,7 +2,14 @@
 integrator, or at every control instant under simulate's control_period (no Python call in the loop).
 
 Gains Kp, Kd are scalars, (N,) diagonals or (N, N) matrices. The rigid state is
-x = [q, qd] (+ the LuGre states z), the elastic state x = [q, theta, qd, thetad].
+x = [q (nq), qd (nv)] (+ the LuGre states z), the elastic state x = [q, theta, qd, thetad].
+
+On a Robot the controllers act on its actuated coordinates (Robot.actuated: by default all but
+the six of a free-flyer base; Robot.set_actuated chooses): N = Robot.nu, gains (N, N), q_ref (N,)
+and their output u (N,) drive tau = S^T u (S = Robot.selection_matrix). A fixed-base robot is fully
+actuated (N = nv, S = I). PD, PDGravity and StateFeedback read q and qd of the actuated coordinates
+from x; they need those to be coordinates of 1-dof joints. ComputedTorque refuses robots with
+multi-dof joints: on a floating base tau = M qdd + h asks for the base's wrench, which no actuator gives.
 
     PD(Kp, Kd, q_ref)              tau = Kp (q_ref - q) - Kd qd
     PDGravity(Kp, Kd, q_ref, model=None)
@@ -63,6 +70,11 @@ def _rigid(system: Any, controller: str) -> Robot:
     return system
 
 
+def inputs(system: Any) -> int:
+    """The number of inputs u of a system: Robot.nu, else its dof (motor torques, actuated coordinates)."""
+    return system.nu if isinstance(system, Robot) else system.dof
+
+
 def _controller_model(estimate: Optional[Robot], robot: Robot, controller: str) -> Any:
     """The model the controller computes with: the estimate's when given (a Robot with the robot's
     coordinates), else the simulated robot's."""
@@ -79,21 +91,24 @@ def _controller_model(estimate: Optional[Robot], robot: Robot, controller: str) 
 
 
 class PD:
-    """tau = Kp (q_ref - q) - Kd qd (a Robot)."""
+    """u = Kp (q_ref - q) - Kd qd on the actuated coordinates (a Robot; N = Robot.nu)."""
 
     def __init__(self, Kp: Any, Kd: Any, q_ref: Any) -> None:
         self.Kp, self.Kd, self.q_ref = Kp, Kd, q_ref
 
     def build(self, system: Any, t_final: float) -> _core.Controller:
-        N = _rigid(system, type(self).__name__).dof
-        return _core.PD(_gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N), finite_vector(self.q_ref, "q_ref", N))
+        robot = _rigid(system, type(self).__name__)
+        N = robot.nu
+        return _core.PD(robot.model, robot.actuated, _gain("Kp", self.Kp, N), _gain("Kd", self.Kd, N),
+                        finite_vector(self.q_ref, "q_ref", N))
 
 
 class PDGravity(PD):
-    """tau = Kp (q_ref - q) - Kd qd + g(q) (a Robot): q_ref is globally asymptotically stable
-    without friction for positive definite Kp, Kd. model: a Robot whose g(q) is used (an estimate
-    of the simulated robot with the same coordinates; default the simulated robot); an estimate
-    g_hat moves the equilibrium to Kp (q_ref - q) = g(q) - g_hat(q)."""
+    """u = Kp (q_ref - q) - Kd qd + S g(q) on the actuated coordinates (a Robot; N = Robot.nu): on a
+    fully actuated robot q_ref is globally asymptotically stable without friction for positive
+    definite Kp, Kd. model: a Robot whose g(q) is used (an estimate of the simulated robot with the
+    same coordinates; default the simulated robot); an estimate g_hat moves the equilibrium to
+    Kp (q_ref - q) = g(q) - g_hat(q). On a floating base S g compensates the joints only."""
 
     def __init__(self, Kp: Any, Kd: Any, q_ref: Any, model: Optional[Robot] = None) -> None:
         super().__init__(Kp, Kd, q_ref)
@@ -101,10 +116,11 @@ class PDGravity(PD):
 
     def build(self, system: Any, t_final: float) -> _core.Controller:
         robot = _rigid(system, "PDGravity")
-        N = robot.dof
+        N = robot.nu
         # the C++ controller keeps the model it references alive (keep_alive in the binding)
         return _core.PDGravity(_controller_model(self.model, robot, "PDGravity"), _gain("Kp", self.Kp, N),
-                               _gain("Kd", self.Kd, N), finite_vector(self.q_ref, "q_ref", N))
+                               _gain("Kd", self.Kd, N), finite_vector(self.q_ref, "q_ref", N),
+                               actuated=robot.actuated)
 
 
 class ComputedTorque:
@@ -112,7 +128,8 @@ class ComputedTorque:
     tau = rnea(q, qd, qdd_d + Kd (qd_d - qd) + Kp (q_d - q)); the error obeys
     e'' + Kd e' + Kp e = 0 when the model is exact. The reference is interpolated linearly
     and held outside [t_0, t_last]. model: a Robot whose dynamics rnea uses (an estimate of the
-    simulated robot with the same coordinates; default the simulated robot)."""
+    simulated robot with the same coordinates; default the simulated robot). A robot with
+    multi-dof joints (a floating base) is refused: ValueError."""
 
     def __init__(self, Kp: Any, Kd: Any, t: Any, q: Any, qd: Any, qdd: Any, model: Optional[Robot] = None) -> None:
         self.Kp, self.Kd, self.t, self.q, self.qd, self.qdd = Kp, Kd, t, q, qd, qdd
@@ -120,6 +137,11 @@ class ComputedTorque:
 
     def build(self, system: Any, t_final: float) -> _core.Controller:
         robot = _rigid(system, "ComputedTorque")
+        if robot.nq != robot.nv:
+            raise ValueError(f"ComputedTorque needs a robot whose joints have one coordinate each; {robot.name!r} has "
+                             f"the multi-dof joint '{robot.model.multi_dof_names[0]}' (on a floating base, "
+                             "tau = M qdd + h asks for the base's wrench, which no actuator gives): use PD, "
+                             "PDGravity, StateFeedback or a callable f(t, x) -> u")
         N = robot.dof
         t = real_array(self.t, "t")
         if t.ndim != 1:
@@ -147,22 +169,25 @@ class ElasticPD:
 
 class OpenLoop:
     """Open-loop torques: samples tau (T, N) at times t (T,) (default: evenly spaced over
-    [0, t_final]), interpolated linearly or held (zero_order_hold), held after the last sample."""
+    [0, t_final]), interpolated linearly or held (zero_order_hold), held after the last sample.
+    N: the system's inputs (Robot.nu on a Robot)."""
 
     def __init__(self, tau: Any, t: Optional[Any] = None, zero_order_hold: bool = False) -> None:
         self.tau, self.t, self.zero_order_hold = tau, t, zero_order_hold
 
     def build(self, system: Any, t_final: float) -> _core.Controller:
         tau = real_array(self.tau, "tau")
-        if tau.ndim != 2 or tau.shape[1] != system.dof:
-            raise ValueError(f"open-loop tau has shape {tau.shape}, expected (T, {system.dof})")
+        N = inputs(system)
+        if tau.ndim != 2 or tau.shape[1] != N:
+            raise ValueError(f"open-loop tau has shape {tau.shape}, expected (T, {N}): one column per input "
+                             f"(actuated coordinate)")
         t = np.linspace(0.0, t_final, len(tau)) if self.t is None else self.t
         return _core.OpenLoop(t, tau, self.zero_order_hold)
 
 
 class StateFeedback:
-    """Linear state feedback tau = u_ref - K (x - x_ref) on x = [q, qd] (a Robot; LuGre states are
-    not fed back): K (N, 2N), x_ref (2N,), u_ref (N,) (default 0), e.g. an LQR gain at an
+    """Linear state feedback u = u_ref - K (x - x_ref) on x = [q, qd] of the actuated coordinates
+    (a Robot, N = Robot.nu; LuGre states are not fed back): K (N, 2N), x_ref (2N,), u_ref (N,) (default 0), e.g. an LQR gain at an
     equilibrium (x_ref = [q_e, 0], u_ref = g(q_e)). It runs in C++ as the PD law tau = Kp (q_r - q) -
     Kd qd with Kp = K[:, :N], Kd = K[:, N:] and q_r = q_ref + Kp^-1 (u_ref + Kd qd_ref), the same
     affine law; it needs a non-singular position gain Kp (ValueError otherwise: use a Python
@@ -172,7 +197,8 @@ class StateFeedback:
         self.K, self.x_ref, self.u_ref = K, x_ref, u_ref
 
     def build(self, system: Any, t_final: float) -> _core.Controller:
-        N = _rigid(system, "StateFeedback").dof
+        robot = _rigid(system, "StateFeedback")
+        N = robot.nu
         K = real_array(self.K, "K")
         if K.shape != (N, 2 * N) or not np.all(np.isfinite(K)):
             raise ValueError(f"K has shape {K.shape}, expected finite ({N}, {2 * N})")
@@ -184,7 +210,7 @@ class StateFeedback:
             raise ValueError(f"StateFeedback needs a non-singular position gain K[:, :{N}] (condition number "
                              f"{condition:.3e}); use a Python controller f(t, x)")
         q_r = x_ref[:N] + np.linalg.solve(Kp, u_ref + Kd @ x_ref[N:])
-        return _core.PD(Kp, Kd, q_r)
+        return _core.PD(robot.model, robot.actuated, Kp, Kd, q_r)
 
 
 def _square(name: str, value: Any, n: int) -> np.ndarray:

@@ -396,6 +396,59 @@ class Robot(System):
         return ["prismatic" if any(types[k] == "prismatic" for k in np.flatnonzero(T[:, j])) else "revolute"
                 for j in range(self.dof)]
 
+    # ---- actuation ----
+
+    _actuated_names: Optional[tuple] = None  # set_actuated's coordinates; None: the default
+
+    @property
+    def actuated(self) -> list[int]:
+        """The indices in v of the actuated coordinates, increasing: those the inputs u (nu) drive,
+        tau = S^T u (S = selection_matrix). Default: every coordinate but the six of each free-flyer
+        joint (a floating base has no actuator of its own), so that a fixed-base robot has nu = nv;
+        set_actuated chooses others."""
+        if self._actuated_names is None:
+            return list(_core.default_actuated(self._model))
+        return sorted(self._coordinate(name, "actuated") for name in self._actuated_names)
+
+    @property
+    def actuated_joints(self) -> list[str]:
+        """The names of the actuated coordinates (Robot.actuated)."""
+        names = self.joint_names
+        return [names[i] for i in self.actuated]
+
+    @property
+    def nu(self) -> int:
+        """The number of inputs u: of actuated coordinates."""
+        return len(self.actuated)
+
+    @property
+    def selection_matrix(self) -> np.ndarray:
+        """S (nu, nv): the rows of the identity at the actuated coordinates; tau = S^T u."""
+        return _core.selection_matrix(self._model, self.actuated)
+
+    def set_actuated(self, joints: Optional[Sequence] = None) -> None:
+        """Chooses the actuated coordinates: names or indices of coordinates (Robot.joint_names),
+        or names of multi-dof joints (every coordinate of the joint); None restores the default
+        (all but the free-flyers'). The controllers of rd.control and rd.simulate's inputs then have
+        one entry per actuated coordinate, in increasing order of v."""
+        if joints is None:
+            self._actuated_names = None
+            return
+        if isinstance(joints, (str, int, np.integer)):
+            raise ValueError(f"joints must be a sequence of coordinate names or indices, got {joints!r}")
+        model, names, chosen = self._model, self.joint_names, set()
+        multi_dof = dict(zip(model.multi_dof_names, model.multi_dof_first))
+        for joint in joints:
+            if isinstance(joint, str) and joint in multi_dof and joint not in names:
+                last = next((i for i in range(multi_dof[joint] + 1, self.nv)
+                             if model.configurations[i] != _core.JointConfiguration.Rigid), self.nv)
+                chosen.update(range(multi_dof[joint], last))
+            elif isinstance(joint, str) and joint not in names:
+                raise ValueError(f"set_actuated: {unknown('coordinate', joint, names + list(multi_dof))}")
+            else:
+                chosen.add(self._coordinate(joint, "set_actuated"))
+        self._actuated_names = tuple(names[i] for i in sorted(chosen))
+
     # ---- the coordinate map ----
 
     @property

@@ -2,7 +2,7 @@
 controller in the loop, at every stage or sampled every control_period and held (a digital controller).
 
     res = rd.simulate(robot, x0, t_final=5.0, dt=1e-3, control=rd.control.PDGravity(Kp, Kd, q_ref))
-    res.t, res.x, res.u, res.energy, res.stats; res.plot()
+    res.t, res.x, res.q, res.qd, res.u, res.energy, res.stats; res.plot()
     rd.simulate(robot, x0, t_final=5.0, dt=1e-3, control_period=2e-3,
                 control=rd.control.PDGravity(Kp, Kd, q_ref, model=estimate))   # 500 Hz, estimated g(q)
 """
@@ -44,10 +44,11 @@ class SimulationStats:
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """t (T,), x (T, nx), u (T, N) the torques applied at t (held over [kh, (k+1)h) under a control
-    period h), energy (T,) the total mechanical
-    energy (kinetic + gravity, + springs for elastic joints; LuGre bristles not counted);
-    system: the simulated system (None in results built by hand)."""
+    """t (T,), x (T, nx), u (T, N) the inputs applied at t (the torques of the actuated coordinates
+    of a Robot, N = Robot.nu; held over [kh, (k+1)h) under a control period h), energy (T,) the
+    total mechanical energy (kinetic + gravity, + springs for elastic joints; LuGre bristles not
+    counted); system: the simulated system (None in results built by hand). q and qd: the
+    configurations (T, nq) and velocities (T, nv) within x."""
 
     t: np.ndarray
     x: np.ndarray
@@ -55,6 +56,30 @@ class SimulationResult:
     energy: np.ndarray
     stats: SimulationStats
     system: Any = field(default=None, repr=False, compare=False)
+
+    def _positions(self) -> tuple:
+        """(nq, offset of the velocities in x, nv) of the simulated system."""
+        system = self.system
+        if isinstance(system, ElasticJointRobot):
+            return system.dof, 2 * system.dof, system.dof  # the links' q and qd
+        if isinstance(system, Robot):
+            return system.nq, system.nq, system.nv
+        if isinstance(system, ClosedChainRobot):
+            return system.tree_dof, system.tree_dof, system.tree_dof
+        raise ValueError("q and qd need the simulated system (this result has none)")
+
+    @property
+    def q(self) -> np.ndarray:
+        """The configurations (T, nq) (a Robot's unit quaternions included; the links' q of an
+        ElasticJointRobot; the tree's q of a ClosedChainRobot)."""
+        nq, _, _ = self._positions()
+        return self.x[:, :nq]
+
+    @property
+    def qd(self) -> np.ndarray:
+        """The velocities (T, nv)."""
+        _, at, nv = self._positions()
+        return self.x[:, at:at + nv]
 
     def animate(self, path: Any, robot: Any = None, fps: float = 30.0, progress: bool = True) -> Any:
         """The motion as .html, .gif or .mp4 (rd.viz.animate, the 'viz' extra), with the applied
@@ -73,15 +98,16 @@ class SimulationResult:
             raise ImportError("SimulationResult.plot needs matplotlib: pip install 'robodyn[plot]'") from None
         N = self.u.shape[1]
         figure, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 8))
-        axes[0].plot(self.t, self.x[:, :N])
+        q = self.q if self.system is not None else self.x[:, :N]
+        axes[0].plot(self.t, q)
         axes[0].set_ylabel("q")
         axes[1].plot(self.t, self.u)
         axes[1].set_ylabel("tau")
         axes[2].plot(self.t, self.energy)
         axes[2].set_ylabel("energy [J]")
         axes[2].set_xlabel("t [s]")
-        for k, label in ((0, "q"), (1, "tau")):
-            axes[k].legend([f"{label}{i + 1}" for i in range(N)], loc="upper right", fontsize="small")
+        for k, (label, n) in enumerate((("q", q.shape[1]), ("tau", N))):
+            axes[k].legend([f"{label}{i + 1}" for i in range(n)], loc="upper right", fontsize="small")
         figure.tight_layout()
         if path is not None:
             figure.savefig(path)
@@ -94,13 +120,28 @@ def _state_size(system: Any) -> tuple:
     if isinstance(system, ElasticJointRobot):
         return 4 * system.dof, (2 * system.dof if "lugre" in system.model.friction.model else 0)
     if isinstance(system, Robot):
-        return 2 * system.dof, (system.dof if "lugre" in system.friction.model else 0)
+        return system.nq + system.nv, (system.nv if "lugre" in system.friction.model else 0)
     if isinstance(system, ClosedChainRobot):
         return 2 * system.tree_dof, 0
     raise ValueError(f"system must be a Robot, an ElasticJointRobot or a ClosedChainRobot, got {type(system).__name__}")
 
 
+def _refuse_multi_dof(system: Any, form: str) -> None:
+    """ValueError for what does not simulate multi-dof joints: the momentum form, elastic joints,
+    closed chains."""
+    robot = system.rigid if isinstance(system, ElasticJointRobot) else (
+        system.tree if isinstance(system, ClosedChainRobot) else system)
+    if not isinstance(robot, Robot) or robot.nq == robot.nv:
+        return
+    what = ("elastic joints" if isinstance(system, ElasticJointRobot) else "closed chains"
+            if isinstance(system, ClosedChainRobot) else f"the {form} form" if form == "momentum" else None)
+    if what is not None:
+        raise ValueError(f"simulate: {what} of robots with multi-dof joints are not supported; the robot has the "
+                         f"multi-dof joint '{robot.model.multi_dof_names[0]}' (use form 'velocity' of a Robot)")
+
+
 def _initial_state(system: Any, x0: Any, form: str) -> np.ndarray:
+    _refuse_multi_dof(system, form)
     nx, nz = _state_size(system)
     if form == "momentum" and (nz or isinstance(system, ElasticJointRobot)):
         raise ValueError("form 'momentum' applies to rigid robots without LuGre friction (it has no bristle states)")
@@ -113,7 +154,8 @@ def _initial_state(system: Any, x0: Any, form: str) -> np.ndarray:
         x = np.concatenate([x, np.zeros(nz)])  # the bristles start relaxed
     if x.shape != (nx + nz,):
         expected = f"({nx + nz},) or ({nx},) (z = 0)" if nz else f"({nx},)"
-        raise ValueError(f"x0 has shape {x.shape}, expected {expected}")
+        layout = f" = [q ({system.nq}), qd ({system.nv})]" if isinstance(system, Robot) else ""
+        raise ValueError(f"x0 has shape {x.shape}, expected {expected}{layout}")
     return x
 
 
@@ -145,7 +187,7 @@ def _output_times(t_final: float, dt: Optional[float], t_eval: Any) -> np.ndarra
 def _controller(system: Any, control: Any, t_final: float) -> Any:
     """A _core.Controller for the built-ins, samples and None; a Python callable as it is."""
     if control is None:
-        return _core.OpenLoop([0.0], np.zeros((1, system.dof)))
+        return _core.OpenLoop([0.0], np.zeros((1, _control.inputs(system))))
     if hasattr(control, "build"):
         return control.build(system, t_final)
     if isinstance(control, (np.ndarray, list, tuple)):
@@ -196,9 +238,14 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
     (4N), + the LuGre states z (2N, on q then theta) when its model has LuGre friction).
     form: "velocity" (the states above) or "momentum" (rigid robots without LuGre friction:
     x = [q, p] with p = (M(q) + B_m) qd, in x0 and in the result; controllers still see [q, qd]).
+    A Robot with multi-dof joints (a floating base): x = [q (nq), qd (nv)], its quaternions
+    advanced by the exponential map (Runge-Kutta-Munthe-Kaas: rk4 and rk45 keep their order, the
+    quaternions stay unit), res.q (T, nq) and res.qd (T, nv); the inputs drive its actuated
+    coordinates (Robot.actuated, N = Robot.nu; by default all but the free-flyer's six),
+    tau = S^T u. The momentum form, elastic joints and closed chains refuse multi-dof joints.
     control: None (zero torque); rd.control.PD, PDGravity, ComputedTorque, ElasticPD, OpenLoop
     (evaluated in C++); a (T, N) array of torque samples evenly spaced over [0, t_final],
-    interpolated linearly; or a callable f(t, x) -> tau (N,), called from C++ with the GIL at
+    interpolated linearly; or a callable f(t, x) -> u (N,), called from C++ with the GIL at
     every stage (much slower; a tqdm progress bar appears after ~2 s when tqdm is installed).
     The controller is evaluated at every stage: the closed loop is the continuous-time one.
     control_period: h > 0 makes it a digital controller: evaluated at t = 0, h, 2h, ... only, on the
@@ -255,7 +302,7 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
     effort = None
     if saturate:
         robot = system.rigid if isinstance(system, ElasticJointRobot) else system
-        effort = robot.limits.effort
+        effort = robot.limits.effort[robot.actuated] if isinstance(system, Robot) else robot.limits.effort
     step_bound = math.inf if max_step is None else positive(max_step, "max_step")
     settings = (method, dt or 0.0, float(rtol), float(atol), step_bound, max_steps)
     progress = _progress(controller if forces is None else f_ext)
@@ -269,8 +316,11 @@ def simulate(system: Any, x0: Any, t_final: float, dt: Optional[float] = None, c
         elif isinstance(system, ClosedChainRobot):
             out = _core.simulate_closed_chain(system.chain, x, times, controller, *settings, **options)
         else:
-            run = _core.simulate_momentum if form == "momentum" else _core.simulate_rigid
-            out = run(system.model, x, times, controller, *settings, **options)
+            if form == "momentum":
+                out = _core.simulate_momentum(system.model, x, times, controller, *settings, **options)
+            else:
+                out = _core.simulate_rigid(system.model, x, times, controller, *settings, **options,
+                                           actuated=system.actuated)
     finally:
         if progress is not None:
             progress.close()

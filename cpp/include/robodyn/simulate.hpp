@@ -1,7 +1,8 @@
 // Simulation: the state equations of a system integrated under a controller from t = 0 to
 // every output time, recording the state x, the applied torque u and the mechanical energy
 // there. One entry point per system of integrators.hpp and closed_chain.hpp: a rigid robot
-// (x = [q, qd], + the LuGre states z), the momentum form (x = [q, p]), elastic joints
+// (x = [q (nq), v (nv)], + the LuGre states z; multi-dof joints advanced on their configuration
+// manifold, the inputs on the actuated coordinates), the momentum form (x = [q, p]), elastic joints
 // (x = [q, theta, qd, thetad], + z) and closed chains (x = [q, qd] of the tree).
 // The controller runs at every stage of the integrator (the continuous-time loop), or, with a
 // control period h, as a digital controller: evaluated at t = 0, h, 2h, ... only, its torque held
@@ -108,9 +109,11 @@ struct SimulationResult {
 /// at most dt (> 0).
 VectorXd output_times(double t_final, double dt);
 
-/// A rigid robot (a Model converts): x = [q, qd], + the LuGre states z (N) when some
-/// coordinate has LuGre friction. `times`: the output times, increasing strictly, from t >= 0.
-/// PD + gravity compensation of this very model (the same Model object, not an estimate), unclipped,
+/// A rigid robot (a Model converts): x = [q (nq), v (nv)], + the LuGre states z (nv) when some
+/// coordinate has LuGre friction; q0 checked (unit quaternions). The controller's and the result's u
+/// have one entry per actuated coordinate (system.input_size(); tau = S^T u). `times`: the output
+/// times, increasing strictly, from t >= 0.
+/// PD + gravity compensation of this very model (the same Model object, not an estimate), fully actuated, unclipped,
 /// without a control period and without external forces, is integrated as the gravity-free model under the PD part: g(q)
 /// cancels exactly in the closed loop, one gravity pass less per stage; u and the energy are those
 /// of the real model.
@@ -121,17 +124,19 @@ SimulationResult simulate(const RigidSystem& system, const ConstVectorRef& x0, c
                           Controller& controller, const SimulationOptions& options = {});
 
 /// The momentum form: x = [q, p], p = (M + B_m) qd, in x0 and in the result; the controller
-/// still sees [q, qd] (one extra solve qd = (M + B_m)^-1 p per stage).
+/// still sees [q, qd] (one extra solve qd = (M + B_m)^-1 p per stage). Models with multi-dof
+/// joints are refused.
 SimulationResult simulate(const MomentumSystem& system, const ConstVectorRef& x0, const ConstVectorRef& times,
                           Controller& controller, const SimulationOptions& options = {});
 
 /// Elastic joints: x = [q, theta, qd, thetad], + the LuGre states z (2N) of the 2N-coordinate
-/// model; the inputs are the N motor torques.
+/// model; the inputs are the N motor torques. Models with multi-dof joints are refused.
 SimulationResult simulate(const ElasticSystem& system, const ConstVectorRef& x0, const ConstVectorRef& times,
                           Controller& controller, const SimulationOptions& options = {});
 
 /// A closed chain (a ClosedChain converts): x = [q, qd] of the tree (2N), torques on the
-/// actuated coordinates, the loops held by Baumgarte stabilisation.
+/// actuated coordinates, the loops held by Baumgarte stabilisation. Trees with multi-dof joints
+/// are refused.
 SimulationResult simulate(const ClosedChainSystem& system, const ConstVectorRef& x0, const ConstVectorRef& times,
                           Controller& controller, const SimulationOptions& options = {});
 
