@@ -99,11 +99,10 @@ def test_quaternions_stay_unit_and_results_split():
     x0 = random_state(robot, speed=3.0)
     res = rd.simulate(robot, x0, 1.0, 1e-3, control=np.zeros((1, robot.nu)))
     assert res.q.shape == (1001, robot.nq) and res.qd.shape == (1001, robot.nv) and res.x.shape[1] == robot.nq + robot.nv
-    for k in robot.model.multi_dof_first:  # the free-flyer's quaternion at 3:7, the spherical's after its offset
-        pass
+    # the free-flyer's quaternion at q[3:7]; the spherical joint's configuration after its body's
+    # index plus one (the free-flyer's q has one entry more than its v)
     norms = [np.linalg.norm(res.q[:, 3:7], axis=1)]
-    first = robot.model.multi_dof_first[1]
-    at = first + 1  # the free-flyer's configuration has one entry more than its velocity
+    at = robot.model.multi_dof_first[1] + 1
     norms.append(np.linalg.norm(res.q[:, at:at + 4], axis=1))
     assert np.abs(np.array(norms) - 1.0).max() < 1e-12
     adaptive = rd.simulate(robot, x0, 1.0, control=np.zeros((1, robot.nu)), method="rk45", rtol=1e-10, atol=1e-10)
@@ -223,11 +222,11 @@ def test_refusals():
             1.0, 1.0, [0.0], np.zeros((1, robot.nv)), np.zeros((1, robot.nv)), np.zeros((1, robot.nv))))
     with pytest.raises(ValueError, match=r"expected \(T, 4\)"):
         rd.simulate(robot, x0, 0.1, 1e-3, control=np.zeros((2, robot.nv)))
-    with pytest.raises(ValueError, match="size 10, expected 4"):
+    with pytest.raises(ValueError, match=r"shape \(10,\), expected \(4,\)"):
         rd.simulate(robot, x0, 0.1, 1e-3, control=lambda t, x: np.zeros(robot.nv))
     with pytest.raises(ValueError, match="momentum form.*'b0_joint'"):
         rd.simulate(robot, x0, 0.1, 1e-3, form="momentum")
-    with pytest.raises(ValueError, match=r"x0 has shape \(20,\), expected \(21,\) = \[q \(11\), qd \(10\)\]"):
+    with pytest.raises(ValueError, match=r"x0 has shape \(21,\), expected \(22,\) = \[q \(12\), qd \(10\)\]"):
         rd.simulate(robot, x0[1:], 0.1, 1e-3)
     bad = x0.copy()
     bad[3:7] *= 1.1
