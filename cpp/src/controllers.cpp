@@ -133,8 +133,10 @@ PD::PD(const Model& model, const std::vector<int>& actuated, const MatrixXd& Kp,
 }
 
 const VectorXd& PD::torque(double, const ConstVectorRef& x) {
-  q_ = x(q_index_);
-  qd_ = x(qd_index_);
+  for (Eigen::Index k = 0; k < q_.size(); ++k) {
+    q_[k] = x[q_index_[k]];
+    qd_[k] = x[qd_index_[k]];
+  }
   error_ = q_ref_ - q_;
   if (diagonal_) {  // joint by joint, the common case
     tau_ = kp_.cwiseProduct(error_) - kd_.cwiseProduct(qd_);
@@ -156,7 +158,7 @@ PDGravity::PDGravity(const Model& model, const std::vector<int>& actuated, const
 const VectorXd& PDGravity::torque(double t, const ConstVectorRef& x) {
   PD::torque(t, x);
   const VectorXd& g = gravity_torque(*model_, data_, x.head(model_->nq()));
-  tau_ += g(actuated_);
+  for (Eigen::Index k = 0; k < tau_.size(); ++k) tau_[k] += g[actuated_[k]];
   return tau_;
 }
 

@@ -7,7 +7,8 @@
 // law, the momentum form against [q, qd], energy conservation without friction, elastic joints and
 // a closed four-bar, the zero-order hold of a control period against the integrators stepped by
 // hand under the held torque, the refusals of bad input, external wrenches against their joint
-// torques J^T f, and allocations that do not grow with the steps or outputs.
+// torques J^T f, and allocations that do not grow with the steps or outputs. A floating base: the
+// Munthe-Kaas integrators allocation-free, of order 4 (RK4) and agreeing with each other.
 #undef NDEBUG  // Eigen's malloc check is an eigen_assert
 #define EIGEN_RUNTIME_NO_MALLOC
 
@@ -870,6 +871,76 @@ void external_forces_equal_their_joint_torques() {
   CHECK_THROWS(simulate(model, x0, times, pd, options), std::invalid_argument, "out of range");
 }
 
+// A free-flyer torso carrying three revolute links (nq = nv + 1)
+Model floating_tree(unsigned seed) {
+  Rng rng(seed);
+  Model model("base");
+  model.add_body("torso", "base", "root", JointType::FreeFlyer, Vector3d::UnitZ(), random_placement(rng),
+                 random_inertia(rng));
+  const char* parents[] = {"torso", "link0", "torso"};
+  for (int i = 0; i < 3; ++i)
+    model.add_body("link" + std::to_string(i), parents[i], "joint" + std::to_string(i), JointType::Revolute,
+                   random_vector3(rng).normalized(), random_placement(rng), random_inertia(rng));
+  return model;
+}
+
+// |x - y| with q compared in the tangent space (robodyn::difference)
+double state_error(const Model& model, const VectorXd& x, const VectorXd& y) {
+  const int nq = model.nq(), nv = model.nv();
+  VectorXd dq(nv);
+  difference(model, x.head(nq), y.head(nq), dq);
+  return std::sqrt(dq.squaredNorm() + (x.tail(nv) - y.tail(nv)).squaredNorm());
+}
+
+// x(t_final) of n RK4 steps under u
+VectorXd rk4_on_the_manifold(const Model& model, const VectorXd& x0, const VectorXd& u, double t_final, int n) {
+  Rk4 integrator(model);
+  Data data(model);
+  VectorXd x = x0;
+  for (int k = 0; k < n; ++k) integrator.step(data, x, u, t_final / n);
+  return x;
+}
+
+// The Munthe-Kaas integrators on a floating base: the state and tangent sizes, the inputs on the
+// joints alone, no allocation, unit quaternions, RK4's 4th order (the error by difference), and
+// Dormand-Prince against RK4
+void floating_base_on_the_manifold() {
+  const Model model = floating_tree(21);
+  Rng rng(22);
+  const int nq = model.nq(), nv = model.nv(), nu = nv - 6;
+  Rk4 integrator(model);
+  CHECK(integrator.system().state_size() == nq + nv && integrator.system().tangent_size() == 2 * nv);
+  CHECK(integrator.system().input_size() == nu && default_actuated(model) == std::vector<int>({6, 7, 8}));
+  VectorXd x(nq + nv);
+  neutral(model, x.head(nq));
+  integrate(model, x.head(nq), random_vector(rng, nv), x.head(nq));
+  x.tail(nv) = random_vector(rng, nv);
+  const VectorXd x0 = x, u = random_vector(rng, nu);
+  Data data(model);
+  PD pd(model, default_actuated(model), 30.0 * MatrixXd::Identity(nu, nu), 3.0 * MatrixXd::Identity(nu, nu),
+        random_vector(rng, nu));
+  CHECK_NO_ALLOCATION(integrator.step(data, x, u, 1e-3));
+  CHECK_NO_ALLOCATION(integrator.step(data, 0.0, x, pd, 1e-3));
+  Dopri5 adaptive(model);
+  double t = 0.0;
+  CHECK_NO_ALLOCATION(adaptive.advance(data, t, x, 1e-2, pd));
+  CHECK(t == 1e-2 && std::abs(x.segment(3, 4).norm() - 1.0) < 1e-14);
+  CHECK_THROWS(integrator.step(data, x, VectorXd::Zero(nv), 1e-3), std::invalid_argument, "u has size 9");
+  const VectorXd reference = rk4_on_the_manifold(model, x0, u, 0.5, 2048);
+  const double e1 = state_error(model, rk4_on_the_manifold(model, x0, u, 0.5, 32), reference);
+  const double e2 = state_error(model, rk4_on_the_manifold(model, x0, u, 0.5, 64), reference);
+  std::cout << "RK4 error ratio on the manifold " << e1 / e2 << "\n";
+  CHECK(e1 / e2 > 14.0 && e1 / e2 < 18.0);
+  AdaptiveOptions tight;
+  tight.rtol = tight.atol = 1e-12;
+  Dopri5 accurate(model, tight);
+  VectorXd y = x0;
+  t = 0.0;
+  CHECK(accurate.advance(data, t, y, 0.5, u));
+  std::cout << "Dormand-Prince against RK4 " << state_error(model, y, reference) << "\n";
+  CHECK(state_error(model, y, reference) < 1e-10);
+}
+
 }  // namespace
 
 int main() {
@@ -895,5 +966,6 @@ int main() {
   RUN(bad_input_is_refused);
   RUN(external_forces_equal_their_joint_torques);
   RUN(no_allocation_per_step_or_output);
+  RUN(floating_base_on_the_manifold);
   return exit_code();
 }
