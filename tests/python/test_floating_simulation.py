@@ -127,6 +127,10 @@ def test_free_fall_of_the_centre_of_mass():
     print("free fall", np.abs(cdot - (cdot[0] + g * t)).max(), np.abs(c - (c[0] + cdot[0] * t + 0.5 * g * t**2)).max())
     assert np.abs(cdot - (cdot[0] + g * t)).max() < 1e-8
     assert np.abs(c - (c[0] + cdot[0] * t + 0.5 * g * t**2)).max() < 1e-8
+    # PD + gravity compensation of the joints alone: no gravity-free shortcut on a floating base
+    pdg = rd.simulate(robot, x0, 1.0, 1e-3, control=rd.control.PDGravity(40.0, 4.0, np.full(robot.nu, 0.3)),
+                      t_eval=np.linspace(0, 1, 21))
+    assert np.abs(robot.com_velocity(pdg.q, pdg.qd) - (cdot[0] + g * t)).max() < 1e-8
 
 
 def test_momentum_is_conserved_without_gravity():

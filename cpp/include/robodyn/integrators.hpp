@@ -2,9 +2,8 @@
 // A system gives the derivative of its state x = f(x, u) in its workspace; the integrators
 // evaluate it once per stage, with u held over the step or u = controller.torque(t, x) at each
 // stage. A state on a manifold (the quaternions of multi-dof joints) is advanced by the
-// Runge-Kutta-Munthe-Kaas form of the same methods (docs/math.md, "Integration on the
-// configuration manifold"); a state in a vector space by the classical one. Both integrators
-// allocate nothing after construction.
+// Runge-Kutta-Munthe-Kaas form of the same methods (docs/math.md §4.9), a state in a vector
+// space by the classical one. Both integrators allocate nothing after construction.
 #pragma once
 
 #include <cmath>
