@@ -255,3 +255,28 @@ def test_fixed_base_unchanged():
         50.0 * (np.array([0.2, 0.0, 0.1]) - x[:3]) - 5.0 * x[3:] + robot.gravity_torque(x[:3])))
     np.testing.assert_allclose(pdg.x, explicit.x, rtol=0, atol=1e-12)
     assert pdg.u.shape == (501, 3) and pdg.q.shape == (501, 3)
+
+
+def test_external_force_drives_the_linear_momentum():
+    """Without gravity a constant world force F at a frame changes the linear momentum at rate F."""
+    robot = floating_robot(seed=15, gravity=(0.0, 0.0, 0.0))
+    x0 = random_state(robot, seed=16)
+    F = np.array([1.0, -2.0, 0.5])
+    res = rd.simulate(robot, x0, 0.5, 1e-3, f_ext=lambda t, x: {"b2": np.concatenate([F, np.zeros(3)])},
+                      t_eval=np.linspace(0, 0.5, 6))
+    h = robot.centroidal_momentum(res.q, res.qd)[:, :3]
+    np.testing.assert_allclose(h - h[0], res.t[:, None] * F, rtol=0, atol=1e-10)
+
+
+def test_held_and_clipped_inputs_on_the_actuated_coordinates():
+    robot = rd.Robot(gravity=(0.0, 0.0, -9.81))
+    robot.add_body("torso", "base", "floating", mass=5.0, inertia=np.diag([0.2, 0.3, 0.4]))
+    for i, effort in enumerate([0.5, 2.0]):
+        robot.add_body(f"l{i}", "torso", "revolute", axis=(0, 1, 0), mass=1.0, com=(0.2, 0, 0),
+                       inertia=0.01 * np.eye(3), limits={"effort": effort})
+    x0 = np.concatenate([[0, 0, 1, 0, 0, 0, 1, 0.3, -0.3], np.zeros(8)])
+    res = rd.simulate(robot, x0, 0.1, 1e-3, control=rd.control.PD(100.0, 1.0, [0.0, 0.0]), saturate=True,
+                      control_period=1e-2)
+    assert res.u.shape == (101, 2)
+    np.testing.assert_array_equal(res.u[0], [-0.5, 2.0])  # 100 (0 - q) = -30, 30 clipped to the efforts
+    np.testing.assert_array_equal(res.u[:10], np.tile(res.u[0], (10, 1)))  # held over the first period

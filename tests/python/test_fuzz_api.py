@@ -166,6 +166,8 @@ NOT_FUZZED_HERE = {
     "view",  # starts a server: test_viz_viewer checks its q
     "parameter_names", "dynamic_parameters",  # no array inputs: test_regressor checks them
     "set_dynamic_parameters",  # changes the robot: its pi in test_builder_parameters_build_or_raise_value_error
+    "actuated", "actuated_joints", "nu", "selection_matrix",  # descriptions: test_floating_simulation
+    "set_actuated",  # names or indices, not arrays: test_actuation_of_a_floating_base
 }
 
 
