@@ -217,6 +217,8 @@ NOT_FUZZED_HERE = {
     "set_dynamic_parameters",  # changes the robot: its pi in test_builder_parameters_build_or_raise_value_error
     "nq", "nv", "multi_dof_joints", "neutral",  # descriptions; neutral: test_floating_api
     "random_configuration",  # takes a seed: test_floating_api checks what it draws
+    "actuated", "actuated_joints", "nu", "selection_matrix",  # descriptions: test_floating_simulation
+    "set_actuated",  # names or indices, not arrays: test_actuation_of_a_floating_base
 }
 
 
