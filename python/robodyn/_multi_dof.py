@@ -4,6 +4,8 @@ what assumes 1-dof coordinates."""
 
 from __future__ import annotations
 
+from typing import Optional, Sequence
+
 import numpy as np
 
 from . import _core
@@ -25,11 +27,13 @@ def configuration_offsets(model: _core.Model) -> np.ndarray:
     return np.concatenate([[0], np.cumsum(sizes[:-1])]).astype(int) if sizes else np.zeros(0, dtype=int)
 
 
-def coordinates(model: _core.Model) -> dict:
-    """{coordinate index: the name of its multi-dof joint} for the nv coordinates of those joints."""
+def coordinates(model: _core.Model, kinds: Optional[Sequence[str]] = None) -> dict:
+    """{coordinate index: the name of its multi-dof joint} for the nv coordinates of those joints
+    (of the `kinds` of KINDS only, when given)."""
     owner = {}
     for first, name in zip(model.multi_dof_first, model.multi_dof_names):
-        owner.update({i: name for i in range(first, first + NV[model.configurations[first]])})
+        if kinds is None or KINDS[model.configurations[first]] in kinds:
+            owner.update({i: name for i in range(first, first + NV[model.configurations[first]])})
     return owner
 
 

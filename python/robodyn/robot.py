@@ -717,15 +717,16 @@ class Robot(System):
         forward_dynamics and the kinetic energy include B_m from then on; tau = n_r tau_m.
         joints: the coordinates that have a motor (names or indices; None: all), for a robot with
         motors on some joints only (as MJCF's motor actuators): one row of diag(n_r) per motor in
-        theta_m = Gamma q, and rotor_inertia and gear_ratio per motor.
+        theta_m = Gamma q, and rotor_inertia and gear_ratio per motor. On a spherical or planar
+        joint, a motor per coordinate adds I_m n_r^2 to the inertia about (or along) that axis of
+        the child frame, as MuJoCo's armature does; a free-flyer's coordinates have none.
         """
         rows = list(range(self.dof)) if joints is None else [self._coordinate(j, "joints") for j in joints]
-        multi = _multi_dof.coordinates(self._model)
+        free = _multi_dof.coordinates(self._model, kinds=("floating",))
         for i in rows:
-            if i in multi:
-                raise ValueError(f"set_motors: coordinate '{self.joint_names[i]}' belongs to the multi-dof joint "
-                                 f"'{multi[i]}', which has no motor (a motor turns one revolute or prismatic joint); "
-                                 f"give joints=, the coordinates that have motors")
+            if i in free:
+                raise ValueError(f"set_motors: coordinate '{self.joint_names[i]}' belongs to the free-flyer "
+                                 f"'{free[i]}', which has no motor; give joints=, the coordinates that have motors")
         n_r = gear_ratios(gear_ratio, [self.joint_names[i] for i in rows])
         Gamma = np.zeros((len(rows), self.dof))
         Gamma[np.arange(len(rows)), rows] = n_r
@@ -879,14 +880,19 @@ class Robot(System):
     def _one_dof_friction(self, levels: dict, model: Any, kinds: list) -> tuple:
         """The friction `levels` ({name: value}) and `kinds` with zeros and "static" on the
         coordinates of multi-dof joints, where a scalar level does not reach; ValueError for a
-        level or a LuGre kind given there (friction acts on revolute and prismatic joints only)."""
+        level or a LuGre kind given there (friction acts on revolute and prismatic joints only),
+        but for the viscous damping of a spherical or planar joint's coordinates (MuJoCo's damping
+        of a ball joint: the same on its three axes is a torque -F_V omega)."""
         multi = _multi_dof.coordinates(self._model)
         if not multi:
             return tuple(levels.values()), kinds
+        damped = _multi_dof.coordinates(self._model, kinds=("spherical", "planar"))
         out = []
         for name, value in levels.items():
             x = None if value is None else per_joint(value, name, self.dof)
             for i in multi if x is not None else ():
+                if name == "viscous" and i in damped and np.ndim(value) != 0:
+                    continue
                 if x[i] != 0.0 and np.ndim(value) != 0:
                     raise ValueError(f"set_friction: {name}[{i}] = {x[i]} on coordinate '{self.joint_names[i]}' of "
                                      f"the multi-dof joint '{multi[i]}': friction acts on revolute and prismatic "
@@ -916,7 +922,9 @@ class Robot(System):
             g(v) = F_C + (F_S - F_C) exp(-(v / v_s)^2), tau_f = sigma0 z + sigma1 dz/dt + F_V v
             (viscous is sigma2); needs sigma0 > 0 and one Coulomb level (sigma1 default 0).
         `model` may also name a kind per joint. The coordinates of free-flyer, spherical and
-        planar joints have no friction: a scalar leaves them out, an (N,) entry there must be 0. inverse_dynamics, forward_dynamics and
+        planar joints have no friction but for a spherical or planar joint's viscous damping
+        (given per coordinate): a scalar leaves them out, another (N,) entry there must be 0.
+        inverse_dynamics, forward_dynamics and
         friction_torque use the LuGre joints' steady state g(v) sgn(v) + F_V v; lugre_friction
         and lugre_state_derivative give the dynamic model for simulation.
         """

@@ -409,7 +409,7 @@ def test_bad_configurations_raise_value_errors_naming_q(defect):
     q = robot.neutral()
     if defect == "zero":
         q[3:7] = 0.0
-        message = r"q\[3:7\], the free-flyer joint 'b0_joint''s quaternion, has norm 0"
+        message = r"q\[3:7\] \(the quaternion of the free-flyer joint 'b0_joint'\) has norm 0"
     elif defect == "nan":
         q[5] = np.nan
         message = r"q must be finite"
@@ -491,7 +491,7 @@ def test_motors_and_friction_act_on_the_one_dof_joints():
     close(robot.friction_torque(v), expected)
     with pytest.raises(ValueError, match=r"viscous\[0\].*multi-dof joint 'b0_joint'"):
         robot.set_friction(viscous=np.full(robot.nv, 0.5))
-    with pytest.raises(ValueError, match="multi-dof joint 'b0_joint'"):
+    with pytest.raises(ValueError, match="belongs to the free-flyer 'b0_joint', which has no motor"):
         robot.set_motors(1e-3, 10.0, joints=[robot.joint_names[0]])
 
 
