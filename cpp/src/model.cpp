@@ -34,17 +34,6 @@ void require_finite_inertia(const std::string& body, const Inertia& I) {
     throw ModelError("body '" + body + "': inertial parameters overflow (m c or m |c|^2 is not finite)");
 }
 
-// A rotation whose z axis is the unit vector a: x is the coordinate axis least aligned
-// with a, made orthogonal to it (well conditioned for every a).
-Matrix3d rotation_z_to(const Vector3d& a) {
-  int k;
-  a.cwiseAbs().minCoeff(&k);
-  const Vector3d x = (Vector3d::Unit(k) - a[k] * a).normalized();
-  Matrix3d R;
-  R << x, a.cross(x), a;
-  return R;
-}
-
 }  // namespace
 
 void validate_inertia_values(const std::string& body, const BodyInertia& in) {
@@ -202,7 +191,7 @@ int Model::add_body(const std::string& name, const std::string& parent_name, con
 
   // internal frame: the joint frame turned so that its z axis is the joint axis
   const Vector3d a = axis.normalized();
-  const Matrix3d R_a = rotation_z_to(a);
+  const Matrix3d R_a = detail::rotation_z_to(a);
   const Placement J = compose(internal_placement_(f), joint_placement);
   Transform X;
   X.E = (J.R * R_a).transpose();

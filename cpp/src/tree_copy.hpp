@@ -8,6 +8,17 @@
 
 namespace robodyn::detail {
 
+/// A rotation whose z axis is the unit vector a: x is the coordinate axis least aligned with a,
+/// made orthogonal to it (well conditioned for every a). add_body turns a joint frame by it.
+inline Matrix3d rotation_z_to(const Vector3d& a) {
+  int k;
+  a.cwiseAbs().minCoeff(&k);
+  const Vector3d x = (Vector3d::Unit(k) - a[k] * a).normalized();
+  Matrix3d R;
+  R << x, a.cross(x), a;
+  return R;
+}
+
 /// The frame that carries body i: its parent body, or the base.
 inline const std::string& parent_frame(const Model& model, int i) {
   const int p = model.parent[i];

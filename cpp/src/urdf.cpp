@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "format.hpp"
+#include "tree_copy.hpp"
 
 namespace robodyn::urdf {
 namespace {
@@ -145,6 +146,9 @@ std::string short_number(double x) {
   return s.str();
 }
 
+// The world frame of a floating base and the free-flyer that moves the root link in it (Pinocchio's names)
+const std::string universe = "universe", root_joint = "root_joint";
+
 // A mimic joint's position as an affine function of one independent coordinate (or none).
 struct Follow {
   std::string master;  // the independent joint it follows (empty: a constant position)
@@ -165,11 +169,15 @@ class Builder {
     for (const std::string& name : options_.locked_joints)
       if (!urdf_.getJoint(name))
         throw ModelError("URDF has no joint named '" + name + "' (locked_joints); " + valid_joints(name));
-    model_ = Model(root->name);
+    model_ = Model(options_.floating_base ? universe : root->name);
     model_.name = urdf_.getName();
     model_.set_gravity(options_.gravity);
-    group_ = {{root->name}};  // the links welded to the base
-    add_to_base(*root, Placement{});
+    if (options_.floating_base) {
+      add_floating_root(*root);
+    } else {
+      group_ = {{root->name}};  // the links welded to the base
+      add_to_base(*root, Placement{});
+    }
     if (options_.tip.empty()) {
       add_subtree(*root);
     } else {
@@ -241,6 +249,40 @@ class Builder {
 
   bool welded(const ::urdf::Joint& joint) const { return joint.type == ::urdf::Joint::FIXED || is_locked(joint); }
 
+  // floating_base: the root link moved by the free-flyer root_joint in the world frame
+  void add_floating_root(const ::urdf::Link& root) {
+    if (urdf_.getLink(universe))
+      throw ModelError("floating_base: the URDF has a link named '" + universe +
+                       "', the name of the world frame that a floating base moves in");
+    group_ = {{}};
+    model_.add_body(root.name, universe, root_joint, JointType::FreeFlyer, Vector3d::UnitZ(), {}, inertia_of(root), {},
+                    {}, inertia_check());
+    add_groups(6, root.name);
+  }
+
+  // the links of a joint's sub-bodies (docs/math.md §1.6): none but on the last, which is `link`
+  void add_groups(int sub_bodies, const std::string& link) {
+    for (int k = 1; k < sub_bodies; ++k) group_.emplace_back();
+    group_.push_back({link});
+  }
+
+  // a floating joint as a free-flyer; a planar joint moving in the plane normal to its axis: its
+  // frame turned so that z is the axis (as add_body turns a 1-dof joint's), the link frame at the origin
+  void add_multi_dof(const ::urdf::Link& link, const ::urdf::Joint& joint, const Placement& origin) {
+    const bool planar = joint.type == ::urdf::Joint::PLANAR;
+    Matrix3d R = Matrix3d::Identity();
+    if (planar) {
+      const Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-12)
+        throw ModelError("joint '" + joint.name + "' (planar) axis must be finite and non-zero");
+      R = detail::rotation_z_to(axis.normalized());
+    }
+    model_.add_body(link.name, joint.parent_link_name, joint.name, planar ? JointType::Planar : JointType::FreeFlyer,
+                    Vector3d::UnitZ(), Placement{origin.R * R, origin.p}, inertia_of(link), {},
+                    Placement{R.transpose(), Vector3d::Zero()}, inertia_check());
+    add_groups(planar ? 3 : 6, link.name);
+  }
+
   // the links welded to `link` (through fixed joints only) are part of its rigid body
   void add_fixed_subtree(const ::urdf::Link& link, const ::urdf::Link* next_on_path) {
     for (const ::urdf::LinkSharedPtr& child : link.child_links) {
@@ -271,13 +313,10 @@ class Builder {
       case ::urdf::Joint::FIXED:
         break;
       case ::urdf::Joint::FLOATING:
-        throw ModelError("joint '" + joint.name +
-                         "' is floating: robodyn models fixed-base robots for now (floating bases are a coming "
-                         "feature); load the robot from the link below it with root=");
       case ::urdf::Joint::PLANAR:
-        throw ModelError("joint '" + joint.name +
-                         "' is planar: robodyn supports revolute, continuous, prismatic and fixed joints for now "
-                         "(multi-dof joints come with floating bases)");
+        if (is_locked(joint)) break;
+        add_multi_dof(link, joint, origin);
+        return;
       default:
         throw ModelError("joint '" + joint.name + "' has an unknown type");
     }
@@ -421,8 +460,14 @@ class Builder {
     std::vector<Follow> follows(n);
     bool any = false;
     for (int i = 0; i < n; ++i) {
-      follows[i] = follow(model_.joint_names[i]);
+      const bool one_dof = model_.configuration[i] == JointConfiguration::Scalar;
+      follows[i] = one_dof ? follow(model_.joint_names[i]) : Follow{model_.joint_names[i]};
       any = any || follows[i].master != model_.joint_names[i];
+      if (any && model_.has_multi_dof_joints())
+        throw ModelError("joint '" + model_.joint_names[i] + "' <mimic>: mimic joints are not available yet with the "
+                         "multi-dof joint '" + model_.multi_dof_names[0] +
+                         "' (a floating base, floating or planar joint); load with mimic=False to keep every "
+                         "joint independent");
     }
     if (!any) return;
     std::vector<int> column(n, -1);
@@ -457,6 +502,7 @@ class Builder {
     std::vector<JointFriction> f(n);
     std::vector<bool> any(n, false);
     for (int i = 0; i < model_.tree_dof(); ++i) {
+      if (model_.configuration[i] != JointConfiguration::Scalar) continue;  // a multi-dof joint's: none
       const ::urdf::JointConstSharedPtr joint = urdf_.getJoint(model_.joint_names[i]);
       if (!joint->dynamics || (joint->dynamics->damping == 0.0 && joint->dynamics->friction == 0.0)) continue;
       for (int j = 0; j < n; ++j) {

@@ -13,10 +13,11 @@ namespace {
 
 urdf::Options urdf_options(const std::string& root, const std::string& tip,
                            const std::vector<std::string>& locked_joints, const Array& gravity, bool friction,
-                           bool strict, bool mimic) {
+                           bool strict, bool mimic, bool floating_base) {
   urdf::Options options{root, tip, locked_joints, fixed_arg<3, 1>(gravity, "gravity"), friction};
   options.strict = strict;
   options.mimic = mimic;
+  options.floating_base = floating_base;
   return options;
 }
 
@@ -38,23 +39,29 @@ void bind_builders(py::module_& m) {
   m.def(
       "urdf_load",
       [](const std::string& path, const std::string& root, const std::string& tip,
-         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction, bool strict, bool mimic) {
-        const urdf::Options options = urdf_options(root, tip, locked_joints, gravity, friction, strict, mimic);
+         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction, bool strict, bool mimic,
+         bool floating_base) {
+        const urdf::Options options =
+            urdf_options(root, tip, locked_joints, gravity, friction, strict, mimic, floating_base);
         return with_warnings([&](auto* warnings) { return urdf::load(path, options, warnings); });
       },
       "path"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a, "strict"_a, "mimic"_a,
-      "A fixed-base model from a URDF file and its warnings: (model, [(kind, message, name, links, on_base, "
-      "size), ...]). `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position "
-      "0, `friction` reads <dynamics damping friction>, `strict` refuses unphysical inertias, `mimic` maps "
-      "<mimic> joints onto their masters.");
+      "floating_base"_a,
+      "A model from a URDF file and its warnings: (model, [(kind, message, name, links, on_base, size), ...]). "
+      "`root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0, `friction` "
+      "reads <dynamics damping friction>, `strict` refuses unphysical inertias, `mimic` maps <mimic> joints onto "
+      "their masters, `floating_base` moves the root link by the free-flyer 'root_joint' in the frame 'universe'.");
   m.def(
       "urdf_load_string",
       [](const std::string& xml, const std::string& root, const std::string& tip,
-         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction, bool strict, bool mimic) {
-        const urdf::Options options = urdf_options(root, tip, locked_joints, gravity, friction, strict, mimic);
+         const std::vector<std::string>& locked_joints, const Array& gravity, bool friction, bool strict, bool mimic,
+         bool floating_base) {
+        const urdf::Options options =
+            urdf_options(root, tip, locked_joints, gravity, friction, strict, mimic, floating_base);
         return with_warnings([&](auto* warnings) { return urdf::load_string(xml, options, warnings); });
       },
       "xml"_a, "root"_a, "tip"_a, "locked_joints"_a, "gravity"_a, "friction"_a, "strict"_a, "mimic"_a,
+      "floating_base"_a,
       "The same as urdf_load from URDF XML text.");
 
   m.def("tree_model", &tree_model, "model"_a,

@@ -10,13 +10,28 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BodyInertia', 'ClosedChain', 'ClosedChainData', 'ClosedChainOptions', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointFriction', 'JointLimits', 'JointType', 'LoopConstraint', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'Reference', 'RegressorColumns', 'RotorCoordinates', 'aba', 'aba_batch', 'aba_fext', 'aba_fext_batch', 'assemble', 'assemble_batch', 'base_coordinates', 'center_of_mass', 'center_of_mass_batch', 'centroidal_momentum', 'centroidal_momentum_batch', 'centroidal_momentum_bias', 'centroidal_momentum_bias_batch', 'centroidal_momentum_matrix', 'centroidal_momentum_matrix_batch', 'closed_chain_dynamics', 'closed_chain_dynamics_batch', 'closed_chain_forward_dynamics', 'closed_chain_forward_dynamics_batch', 'closed_chain_inverse_dynamics', 'closed_chain_inverse_dynamics_batch', 'closed_chain_mass_matrix', 'closed_chain_mass_matrix_batch', 'com_jacobian', 'com_jacobian_batch', 'com_velocity', 'com_velocity_batch', 'coriolis', 'coriolis_batch', 'coriolis_derivatives', 'coriolis_derivatives_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'deserialize_model', 'dh_build', 'dynamic_parameters', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_derivatives', 'forward_dynamics_derivatives_batch', 'forward_dynamics_fext', 'forward_dynamics_fext_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_jacobian', 'gravity_jacobian_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'linearize', 'linearize_batch', 'load_model', 'loop_acceleration_bias', 'loop_acceleration_bias_batch', 'loop_jacobian', 'loop_jacobian_batch', 'loop_residual', 'loop_residual_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'motor_count', 'nonlinear_effects', 'nonlinear_effects_batch', 'parameter_count', 'parameter_names', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'regressor_derivatives', 'regressor_derivatives_batch', 'rnea', 'rnea_batch', 'rnea_derivatives', 'rnea_derivatives_batch', 'rnea_fext', 'rnea_fext_batch', 'save_model', 'serialize_model', 'set_batch_threads', 'set_dynamic_parameters', 'set_num_threads', 'simulate_closed_chain', 'simulate_elastic', 'simulate_momentum', 'simulate_rigid', 'solve_positions', 'solve_positions_batch', 'tree_model', 'urdf_load', 'urdf_load_string', 'urdf_to_string', 'velocity_map', 'velocity_map_batch', 'with_rotor_bodies']
+__all__: list[str] = ['BodyInertia', 'ClosedChain', 'ClosedChainData', 'ClosedChainOptions', 'ComputedTorque', 'Controller', 'DHConvention', 'DHRow', 'Data', 'ElasticData', 'ElasticJoints', 'ElasticPD', 'FrictionKind', 'JointConfiguration', 'JointFriction', 'JointLimits', 'JointType', 'LoopConstraint', 'Model', 'OpenLoop', 'PD', 'PDGravity', 'Reference', 'RegressorColumns', 'RotorCoordinates', 'aba', 'aba_batch', 'aba_fext', 'aba_fext_batch', 'assemble', 'assemble_batch', 'base_coordinates', 'center_of_mass', 'center_of_mass_batch', 'centroidal_momentum', 'centroidal_momentum_batch', 'centroidal_momentum_bias', 'centroidal_momentum_bias_batch', 'centroidal_momentum_matrix', 'centroidal_momentum_matrix_batch', 'closed_chain_dynamics', 'closed_chain_dynamics_batch', 'closed_chain_forward_dynamics', 'closed_chain_forward_dynamics_batch', 'closed_chain_inverse_dynamics', 'closed_chain_inverse_dynamics_batch', 'closed_chain_mass_matrix', 'closed_chain_mass_matrix_batch', 'com_jacobian', 'com_jacobian_batch', 'com_velocity', 'com_velocity_batch', 'coriolis', 'coriolis_batch', 'coriolis_derivatives', 'coriolis_derivatives_batch', 'coriolis_matrix', 'coriolis_matrix_batch', 'coriolis_matrix_times', 'coriolis_matrix_times_batch', 'crba', 'crba_batch', 'deserialize_model', 'dexp_inverse', 'dh_build', 'difference', 'dynamic_parameters', 'elastic_dynamics', 'elastic_dynamics_batch', 'elastic_energy', 'elastic_energy_batch', 'forward_dynamics', 'forward_dynamics_batch', 'forward_dynamics_derivatives', 'forward_dynamics_derivatives_batch', 'forward_dynamics_fext', 'forward_dynamics_fext_batch', 'forward_dynamics_stiction', 'forward_dynamics_stiction_batch', 'frame_placement', 'frame_placement_batch', 'friction_torque', 'friction_torque_batch', 'get_num_threads', 'gravity_jacobian', 'gravity_jacobian_batch', 'gravity_torque', 'gravity_torque_batch', 'inertial_parameters', 'integrate', 'jacobian', 'jacobian_batch', 'jacobian_derivative', 'jacobian_derivative_batch', 'jdot_qd', 'jdot_qd_batch', 'kinetic_energy', 'kinetic_energy_batch', 'linearize', 'linearize_batch', 'load_model', 'loop_acceleration_bias', 'loop_acceleration_bias_batch', 'loop_jacobian', 'loop_jacobian_batch', 'loop_residual', 'loop_residual_batch', 'lugre_friction', 'lugre_friction_batch', 'lugre_state_derivative', 'lugre_state_derivative_batch', 'mass_matrix_derivative', 'mass_matrix_derivative_batch', 'motor_count', 'neutral', 'nonlinear_effects', 'nonlinear_effects_batch', 'normalize', 'parameter_count', 'parameter_names', 'potential_energy', 'potential_energy_batch', 'reduced_elastic_model', 'regressor', 'regressor_batch', 'regressor_derivatives', 'regressor_derivatives_batch', 'rnea', 'rnea_batch', 'rnea_derivatives', 'rnea_derivatives_batch', 'rnea_fext', 'rnea_fext_batch', 'save_model', 'serialize_model', 'set_batch_threads', 'set_dynamic_parameters', 'set_num_threads', 'simulate_closed_chain', 'simulate_elastic', 'simulate_momentum', 'simulate_rigid', 'solve_positions', 'solve_positions_batch', 'tree_model', 'urdf_load', 'urdf_load_string', 'urdf_to_string', 'velocity_map', 'velocity_map_batch', 'with_rotor_bodies']
 class JointType(enum.Enum):
     """
-    Joint type: Revolute or Prismatic.
+    Joint type: Revolute, Prismatic, or the multi-dof FreeFlyer, Spherical and Planar.
     """
+    FreeFlyer: typing.ClassVar[JointType]
+    Planar: typing.ClassVar[JointType]
     Prismatic: typing.ClassVar[JointType]
     Revolute: typing.ClassVar[JointType]
+    Spherical: typing.ClassVar[JointType]
+    @classmethod
+    def __new__(cls, value):
+        ...
+class JointConfiguration(enum.Enum):
+    """
+    How a body's placement follows q: its own coordinate (Scalar), a multi-dof joint's configuration (FreeFlyer, Spherical, Planar: its first sub-body), or fixed to that (Rigid: the later sub-bodies).
+    """
+    FreeFlyer: typing.ClassVar[JointConfiguration]
+    Planar: typing.ClassVar[JointConfiguration]
+    Rigid: typing.ClassVar[JointConfiguration]
+    Scalar: typing.ClassVar[JointConfiguration]
+    Spherical: typing.ClassVar[JointConfiguration]
     @classmethod
     def __new__(cls, value):
         ...
@@ -169,6 +184,11 @@ class Model:
     def body_names(self) -> list[str]:
         ...
     @property
+    def configurations(self) -> list[JointConfiguration]:
+        """
+        How each body's placement follows q.
+        """
+    @property
     def coordinate_limits(self) -> list[JointLimits]:
         """
         Limits of the N coordinates q.
@@ -191,7 +211,7 @@ class Model:
     @property
     def dof(self) -> int:
         """
-        Number of independent coordinates N.
+        Number of independent coordinates N (= nv).
         """
     @property
     def end_effector(self) -> int:
@@ -253,6 +273,16 @@ class Model:
         Body masses (nbodies,), merged fixed links included.
         """
     @property
+    def multi_dof_first(self) -> list[int]:
+        """
+        The first body of each multi-dof joint.
+        """
+    @property
+    def multi_dof_names(self) -> list[str]:
+        """
+        The name of each multi-dof joint.
+        """
+    @property
     def name(self) -> str:
         """
         The robot's name (URDF <robot name>), may be empty.
@@ -260,6 +290,16 @@ class Model:
     @name.setter
     def name(self, arg0: str) -> None:
         ...
+    @property
+    def nq(self) -> int:
+        """
+        The size of the configuration q.
+        """
+    @property
+    def nv(self) -> int:
+        """
+        The size of the velocity, nv = dof.
+        """
     @property
     def parents(self) -> list[int]:
         """
@@ -619,9 +659,17 @@ def deserialize_model(data: str) -> Model:
     """
     The model of serialize_model's bytes, the same bit for bit. ValueError for any other bytes: another magic number, an unknown version, truncated or trailing data, or a model the builders would refuse.
     """
+def dexp_inverse(model: Model, theta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    dexp^-1_theta(xi) to third order, joint by joint (nv,).
+    """
 def dh_build(rows: collections.abc.Sequence[DHRow], convention: DHConvention, gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Model:
     """
     A serial chain from DH rows: bodies link1..linkN, joints joint1..jointN.
+    """
+def difference(model: Model, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    q1 (-) q0 for every row of (T, nq) inputs: (T, nv).
     """
 def dynamic_parameters(model: Model, columns: RegressorColumns = ...) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -714,6 +762,10 @@ def gravity_torque_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLik
 def inertial_parameters(model: Model) -> numpy.typing.NDArray[numpy.float64]:
     """
     The 10 inertial parameters per body [m, m c, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz] in the user's body frame, I about its origin, (10 nbodies,).
+    """
+def integrate(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    q (+) v for every row of (T, nq) and (T, nv) inputs: (T, nq).
     """
 def jacobian(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], frame: typing.SupportsInt | typing.SupportsIndex, reference: Reference = ...) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -811,6 +863,10 @@ def motor_count(model: Model) -> int:
     """
     The motors the regressor counts: the rows of Gamma, N without motors.
     """
+def neutral(model: Model) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The neutral configuration (nq,).
+    """
 def nonlinear_effects(model: Model, data: Data, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     c(q, qd) + g(q), without friction.
@@ -818,6 +874,10 @@ def nonlinear_effects(model: Model, data: Data, q: typing.Annotated[numpy.typing
 def nonlinear_effects_batch(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     c(q, qd) + g(q), without friction. Batch: row t of the (T, N) inputs gives entry t of the (T, ...) result.
+    """
+def normalize(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Every row of (T, nq) with unit quaternions and planar (cos, sin): (T, nq).
     """
 def parameter_count(model: Model, columns: RegressorColumns = ...) -> int:
     """
@@ -927,11 +987,11 @@ def tree_model(model: Model) -> Model:
     """
     The kinematic tree alone, one coordinate per joint (q_tree): bodies, frames, gravity and end effector, without coordinate map, motors or friction.
     """
-def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool) -> tuple:
+def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool, floating_base: bool) -> tuple:
     """
-    A fixed-base model from a URDF file and its warnings: (model, [(kind, message, name, links, on_base, size), ...]). `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>, `strict` refuses unphysical inertias, `mimic` maps <mimic> joints onto their masters.
+    A model from a URDF file and its warnings: (model, [(kind, message, name, links, on_base, size), ...]). `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>, `strict` refuses unphysical inertias, `mimic` maps <mimic> joints onto their masters, `floating_base` moves the root link by the free-flyer 'root_joint' in the frame 'universe'.
     """
-def urdf_load_string(xml: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool) -> tuple:
+def urdf_load_string(xml: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool, floating_base: bool) -> tuple:
     """
     The same as urdf_load from URDF XML text.
     """

@@ -263,17 +263,27 @@ class Robot(System):
     def from_urdf(cls, path_or_xml: str | os.PathLike, root: Optional[str] = None, tip: Optional[str] = None,
                   locked_joints: Sequence[str] = (), gravity: Sequence[float] = (0.0, 0.0, -9.81),
                   friction: bool = True, loops: Optional[Sequence] = None,
-                  actuated: Optional[Sequence] = None, strict: bool = False, mimic: bool = True) -> Any:
+                  actuated: Optional[Sequence] = None, strict: bool = False, mimic: bool = True,
+                  floating_base: bool = False) -> Any:
         """Loads a URDF file, or URDF XML text (a str starting with "<").
 
-        root/tip extract the chain between two links; locked_joints are welded at position 0;
-        fixed joints are merged. Floating and planar joints are rejected. With `friction`, each
-        joint's <dynamics damping="" friction=""> becomes viscous and Coulomb friction.
+        root/tip extract the chain between two links; locked_joints are welded at position 0
+        (a floating or planar joint at the identity); fixed joints are merged.
+        floating_base=True moves the root link (the URDF's, or `root`) by a free-flyer named
+        "root_joint" in the world frame "universe", as Pinocchio's
+        buildModelFromUrdf(path, JointModelFreeFlyer()): q = [position; quaternion (x, y, z, w);
+        joints], nq = nv + 1 (robodyn.Robot.nq, nv). A floating joint of the file is a free-flyer
+        too; a planar joint moves in the plane normal to its <axis> (URDF's meaning; Pinocchio
+        takes the joint frame's x-y plane whatever the axis, the same for axis "0 0 1"),
+        q = [x, y, cos, sin] in the joint frame turned so that its z axis is the <axis>. Their
+        coordinates are unbounded and have no friction. With `friction`, each other joint's
+        <dynamics damping="" friction=""> becomes viscous and Coulomb friction.
         mimic: a <mimic joint= multiplier= offset=> joint follows its master through the
         coordinate map (q_tree = T q + q0), so dof counts the independent joints; chains of mimics
         resolve, and a master that is locked or outside root/tip fixes its followers at
         multiplier * 0 + offset (a locked follower is welded at 0). mimic=False keeps every
-        joint independent.
+        joint independent; a robot with a floating base, floating or planar joints and mimic joints
+        needs it for now (ValueError otherwise).
         Inertias load as written: each rigid body (a link and the links welded to it) that is not
         physically consistent gives one robodyn.ModelWarning naming its links and the violation
         (round-off, below 1e-12 of the largest principal moment, is none); strict=True refuses
@@ -284,7 +294,7 @@ class Robot(System):
         with the `actuated` coordinates (default: the joints on the base): returns a
         robodyn.closed_chain.ClosedChainRobot instead of a Robot.
         """
-        options = (root or "", tip or "", list(locked_joints), gravity, friction, strict, mimic)
+        options = (root or "", tip or "", list(locked_joints), gravity, friction, strict, mimic, floating_base)
         if isinstance(path_or_xml, str) and path_or_xml.lstrip().startswith("<"):
             model, warnings = _core.urdf_load_string(path_or_xml, *options)
             source = path_or_xml

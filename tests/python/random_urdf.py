@@ -139,3 +139,64 @@ def random_state(robot, rng):
         "qdd": rng.normal(size=n),
         "tau": 10.0 * rng.normal(size=n),
     }
+
+
+def rotation_z_to(a):
+    """The rotation whose z axis is the unit vector a that robodyn turns a planar joint's frame by:
+    x the coordinate axis least aligned with a, made orthogonal to it."""
+    k = int(np.argmin(np.abs(a)))
+    x = np.eye(3)[k] - a[k] * a
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(a, x), a])
+
+
+def _rpy(R):
+    """The URDF roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll), exact at gimbal lock too: yaw
+    from the first column, pitch and roll from Rz(yaw)^T R = Ry(pitch) Rx(roll)."""
+    yaw = np.arctan2(R[1, 0], R[0, 0])
+    c, s = np.cos(yaw), np.sin(yaw)
+    pitch = np.arctan2(-R[2, 0], c * R[0, 0] + s * R[1, 0])
+    roll = np.arctan2(s * R[0, 2] - c * R[1, 2], c * R[1, 1] - s * R[0, 1])
+    return np.array([roll, pitch, yaw])
+
+
+def random_multi_dof_urdf(n, seed):
+    """A random tree of n moving joints among which at least one floating and one planar joint
+    (planar axes random, left out or along z): (robodyn's URDF text, Pinocchio's). Pinocchio's
+    planar joint moves in its frame's x-y plane whatever the axis, so its text places each planar
+    joint at origin R_a (R_a = rotation_z_to(a)) and welds the link back by the fixed joint
+    "<link>_plane_fixed" at R_a^T, the robot robodyn reads from the first text."""
+    rng = np.random.default_rng([n, seed, 21])
+    kinds = ["floating", "planar"] + list(rng.choice(["revolute", "continuous", "prismatic", "floating", "planar"],
+                                                    size=max(n - 2, 0), p=[0.35, 0.15, 0.2, 0.1, 0.2]))
+    ours = [_link("base_link", _inertial(rng))]
+    theirs = list(ours)
+    attach = ["base_link"]
+    for k, kind in enumerate(kinds[:n]):
+        parent, link = attach[rng.integers(len(attach))], f"link{k}"
+        xyz, rpy = _origin(rng)
+        inertial = _inertial(rng)
+        joint = f'<joint name="joint{k}" type="{kind}"><parent link="{parent}"/>'
+        origin = f'<origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>'
+        if kind == "planar":
+            u = rng.uniform()
+            a = None if u < 0.2 else np.array([0.0, 0.0, 1.0]) if u < 0.4 else rng.normal(size=3)
+            axis_xml = "" if a is None else f'<axis xyz="{_vec(a)}"/>'
+            a = np.array([1.0, 0.0, 0.0]) if a is None else a / np.linalg.norm(a)
+            R_a = rotation_z_to(a)
+            ours += [_link(link, inertial), f'{joint}<child link="{link}"/>{origin}{axis_xml}</joint>']
+            turned = f'<origin xyz="{_vec(xyz)}" rpy="{_vec(_rpy(_rotation(rpy) @ R_a))}"/>'
+            theirs += [_link(f"{link}_plane"), f'{joint}<child link="{link}_plane"/>{turned}</joint>',
+                       _link(link, inertial),
+                       f'<joint name="{link}_plane_fixed" type="fixed"><parent link="{link}_plane"/>'
+                       f'<child link="{link}"/><origin xyz="0 0 0" rpy="{_vec(_rpy(R_a.T))}"/></joint>']
+        else:
+            axis = _axis(rng)
+            axis_xml = f'<axis xyz="{_vec(axis)}"/>' if axis is not None and kind != "floating" else ""
+            limits = _limits(rng, kind) if kind != "floating" else ""
+            text = [_link(link, inertial), f'{joint}<child link="{link}"/>{origin}{axis_xml}{limits}</joint>']
+            ours += text
+            theirs += text
+        attach.append(link)
+    head = f'<?xml version="1.0"?>\n<robot name="multi_dof_{n}_{seed}">\n'
+    return head + "\n".join(ours) + "\n</robot>\n", head + "\n".join(theirs) + "\n</robot>\n"

@@ -17,6 +17,7 @@ struct Options {
   bool friction = true;  // read <dynamics damping="" friction=""> as viscous and Coulomb friction
   bool strict = false;   // refuse every <inertial> that is not physical, instead of reporting it
   bool mimic = true;     // <mimic> joints follow their masters (false: independent joints)
+  bool floating_base = false;  // a free-flyer "root_joint" moves the root link in the frame "universe"
 };
 
 /// A part of the file that loads although it is not what it should be: a rigid body that is not
@@ -33,11 +34,15 @@ struct LoadWarning {
   std::string message;             // all of the above in words
 };
 
-/// Builds a fixed-base model from a URDF file. Fixed joints are merged; `<mimic>` joints follow
-/// their masters through the coordinate map q_tree = T q + q0, so the coordinates q are the
-/// independent joints. Floating and planar joints, malformed files, NaN or infinite values,
-/// negative masses, cycles of mimics and (with `strict`) unphysical inertias and mimics of unknown
-/// joints throw ModelError naming the element at fault. Without `strict`, each merged body that
+/// Builds a model from a URDF file: fixed-base, or with `floating_base` a free-flyer "root_joint"
+/// between the frame "universe" and the root link (Pinocchio's buildModelFromUrdf with
+/// JointModelFreeFlyer). Fixed joints are merged; floating joints load as free-flyers and planar
+/// joints as planar joints moving in the plane normal to their <axis> (the joint frame turned so
+/// that its z axis is the axis); `<mimic>` joints follow their masters through the coordinate map
+/// q_tree = T q + q0, so the coordinates q are the independent joints (not yet with a floating base
+/// or floating or planar joints: ModelError, load with `mimic` false). Malformed files, NaN or
+/// infinite values, negative masses, cycles of mimics and (with `strict`) unphysical inertias and
+/// mimics of unknown joints throw ModelError naming the element at fault. Without `strict`, each merged body that
 /// is not physically consistent loads as written and is reported in `warnings` (when given):
 /// violations below 1e-12 of the largest principal moment of the model are round-off and not
 /// reported.
