@@ -93,6 +93,9 @@ ElasticJoints::ElasticJoints(const VectorXd& stiffness, const VectorXd& damping)
 }
 
 Model reduced_elastic_model(const Model& rigid, const VectorXd& B) {
+  if (rigid.has_multi_dof_joints())
+    throw ModelError("reduced_elastic_model: not available on a model with multi-dof joints (joint '" +
+                     rigid.multi_dof_names[0] + "'): a motor drives each 1-dof joint");
   const int N = rigid.dof(), n = rigid.tree_dof();
   if (B.size() != N)
     throw ModelError("motor inertia: give one per joint (" + std::to_string(N) + "), got " + std::to_string(B.size()));

@@ -106,20 +106,7 @@ Placement Model::internal_placement_(int frame) const {
 
 namespace {
 
-// A multi-dof joint's sub-bodies, one per velocity coordinate in Pinocchio's order: the suffix of
-// its names, whether it slides, and the child-frame axis it moves along or about
-struct SubBody {
-  const char* suffix;
-  JointType type;
-  int axis;
-};
-const SubBody kFreeFlyer[] = {{"tx", JointType::Prismatic, 0}, {"ty", JointType::Prismatic, 1},
-                              {"tz", JointType::Prismatic, 2}, {"rx", JointType::Revolute, 0},
-                              {"ry", JointType::Revolute, 1},  {"rz", JointType::Revolute, 2}};
-const SubBody kSpherical[] = {{"rx", JointType::Revolute, 0}, {"ry", JointType::Revolute, 1},
-                              {"rz", JointType::Revolute, 2}};
-const SubBody kPlanar[] = {{"tx", JointType::Prismatic, 0}, {"ty", JointType::Prismatic, 1},
-                           {"rz", JointType::Revolute, 2}};
+using detail::SubBody;
 
 // The internal axes of a sub-body along child-frame axis k, in the child frame: z along e_k,
 // (x, y, z) a cyclic turn of the child's axes, so that the last sub-body (k = 2) has the child's
@@ -213,8 +200,8 @@ int Model::add_body(const std::string& name, const std::string& parent_name, con
 int Model::add_multi_dof_body_(const std::string& name, int f, const std::string& joint_name, JointType type,
                                const Placement& joint_placement, const BodyInertia& inertia, const JointLimits& lim,
                                const Placement& body_placement) {
-  const SubBody* subs = type == JointType::FreeFlyer ? kFreeFlyer : type == JointType::Spherical ? kSpherical : kPlanar;
-  const int m = type == JointType::FreeFlyer ? 6 : 3;
+  const SubBody* subs = detail::sub_bodies(configuration_of(type));
+  const int m = detail::sub_body_count(configuration_of(type));
   for (int k = 0; k < m; ++k)
     if (k + 1 < m && has_frame(name + "_" + subs[k].suffix))
       throw ModelError("body name '" + name + "_" + subs[k].suffix + "' of joint '" + joint_name + "' is already used");

@@ -28,6 +28,9 @@ BodyInertia rotor_body(const std::string& name, const Rotor& rotor) {
 }  // namespace
 
 Model with_rotor_bodies(const Model& rigid, const std::vector<Rotor>& rotors, RotorCoordinates mode) {
+  if (rigid.has_multi_dof_joints())
+    throw ModelError("with_rotor_bodies: not available on a model with multi-dof joints (joint '" +
+                     rigid.multi_dof_names[0] + "'): rotors drive 1-dof joints through a coordinate map");
   const int N = rigid.dof(), n = rigid.tree_dof();
   if (static_cast<int>(rotors.size()) != N)
     throw ModelError("with_rotor_bodies: give one rotor per coordinate (" + std::to_string(N) + "), got " +

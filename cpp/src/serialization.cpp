@@ -1,10 +1,12 @@
 // robodyn's binary model format (serialization.hpp; docs/architecture.md, "Serialization").
 // Each record's writer and reader sit side by side, so that they stay mirror images.
 //
-// Version 1, after the magic "\x89robodyn" and the version (uint32):
+// Version 2, after the magic "\x89robodyn" and the version (uint32):
 //   name (string), gravity (3 f64)
-//   bodies: a count n, then per body its name and joint name (strings), parent and joint type
-//     (int32; 0 revolute, 1 prismatic), X_tree's E (9 f64, row by row) and r (3), the spatial
+//   bodies: a count n, then per body its name and joint name (strings), parent, joint type
+//     (int32; 0 revolute, 1 prismatic) and configuration (int32; 0 scalar, 1 free-flyer,
+//     2 spherical, 3 planar: a multi-dof joint's first sub-body, 4 rigid: its later ones),
+//     X_tree's E (9 f64, row by row) and r (3), the spatial
 //     inertia's m (1), h (3) and I (9), the user frame's R (9) and p (3), the joint axis (3) and
 //     the limits lower, upper, velocity, effort (4)
 //   frames: a count, then per frame its name (string), body (int32), R (9 f64) and p (3)
@@ -15,8 +17,9 @@
 //   friction: a count (0, or one per coordinate), then per coordinate its kind (int32; 0 static,
 //     1 LuGre) and viscous, coulomb_pos, coulomb_neg, breakaway, stribeck_velocity,
 //     stribeck_exponent, smoothing, sigma0, sigma1 (9 f64)
-// Derived, not stored: B_m and, without a coordinate map, coordinate_names and coordinate_limits
-// (the joints' names and limits).
+// Derived, not stored: B_m, without a coordinate map coordinate_names and coordinate_limits (the
+// joints' names and limits), and the multi-dof joints' joint_first, joint_motion, multi_dof_first and
+// multi_dof_names (from the configurations, joint types and axes of their sub-bodies, which are checked).
 #include "robodyn/serialization.hpp"
 
 #include <cerrno>
@@ -28,6 +31,7 @@
 #include <sstream>
 
 #include "format.hpp"
+#include "tree_copy.hpp"
 
 namespace robodyn {
 namespace {
@@ -45,7 +49,7 @@ constexpr double rounding = 1e-6;
 // The fewest bytes of one entry of each list, against which its count is checked
 constexpr std::size_t f64_bytes = 8, i32_bytes = 4, string_bytes = 8;
 constexpr std::size_t limits_bytes = 4 * f64_bytes;
-constexpr std::size_t body_bytes = 2 * string_bytes + 2 * i32_bytes + 40 * f64_bytes + limits_bytes;
+constexpr std::size_t body_bytes = 2 * string_bytes + 3 * i32_bytes + 40 * f64_bytes + limits_bytes;
 constexpr std::size_t frame_bytes = string_bytes + i32_bytes + 12 * f64_bytes;
 constexpr std::size_t friction_bytes = i32_bytes + 9 * f64_bytes;
 
@@ -228,6 +232,7 @@ void write_body(Writer& out, const Model& model, int i) {
   out.text(model.joint_names[i]);
   out.i32(model.parent[i]);
   out.i32(model.joint_type[i] == JointType::Prismatic ? 1 : 0);
+  out.i32(static_cast<int>(model.configuration[i]));
   out.numbers(model.X_tree[i].E);
   out.numbers(model.X_tree[i].r);
   out.f64(model.I[i].m);
@@ -250,6 +255,9 @@ void read_body(Reader& in, Model& model, int i) {
     in.refuse("parent " + std::to_string(parent) + " is neither the base (-1) nor a body before it");
   const int type = in.i32("joint type");
   if (type != 0 && type != 1) in.refuse("joint type " + std::to_string(type) + " is not 0 (revolute) or 1 (prismatic)");
+  const int configuration = in.i32("configuration");
+  if (configuration < 0 || configuration > static_cast<int>(JointConfiguration::Rigid))
+    in.refuse("configuration " + std::to_string(configuration) + " is not 0 to 4");
   const Transform X{in.numbers<Matrix3d>("X_tree rotation"), in.numbers<Vector3d>("X_tree origin")};
   check_placement(in, "X_tree", X.E, X.r);
   const Inertia I{in.f64("mass"), in.numbers<Vector3d>("first moment"), in.numbers<Matrix3d>("rotational inertia")};
@@ -266,11 +274,66 @@ void read_body(Reader& in, Model& model, int i) {
   model.joint_names.push_back(joint_name);
   model.parent.push_back(parent);
   model.joint_type.push_back(type == 1 ? JointType::Prismatic : JointType::Revolute);
+  model.configuration.push_back(static_cast<JointConfiguration>(configuration));
+  model.joint_first.push_back(i);
+  model.joint_motion.push_back(Vector6d::Zero());
+  model.joint_motion.back()[type == 1 ? 5 : 2] = 1.0;
   model.X_tree.push_back(X);
   model.I.push_back(I);
   model.user_frame.push_back(U);
   model.joint_axis.push_back(axis);
   model.limits.push_back(limits);
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The multi-dof joint whose first sub-body is `first`: its sub-bodies must follow as add_body makes
+// them (each the child of the one before, rigid, of the joint's types and axes, the joint names
+// "<joint>_<suffix>"); gives them their joint_first and joint_motion. Returns the next body.
+int read_multi_dof_joint(Reader& in, Model& model, int first) {
+  const JointConfiguration c = model.configuration[first];
+  const detail::SubBody* subs = detail::sub_bodies(c);
+  const int m = detail::sub_body_count(c);
+  in.at("body " + std::to_string(first) + " '" + model.body_names[first] + "'");
+  const std::string suffix = std::string("_") + subs[0].suffix;
+  if (!ends_with(model.joint_names[first], suffix))
+    in.refuse("the joint name of a multi-dof joint's first sub-body must end in '" + suffix + "'");
+  const std::string joint = model.joint_names[first].substr(0, model.joint_names[first].size() - suffix.size());
+  if (first + m > model.nbodies()) in.refuse("the multi-dof joint '" + joint + "' lacks sub-bodies");
+  for (int k = 0; k < m; ++k) {
+    const int i = first + k;
+    in.at("body " + std::to_string(i) + " '" + model.body_names[i] + "'");
+    if (k > 0 && (model.configuration[i] != JointConfiguration::Rigid || model.parent[i] != i - 1))
+      in.refuse("sub-body " + std::to_string(k) + " of the multi-dof joint '" + joint +
+                "' must be rigid and the child of the body before it");
+    if (model.joint_type[i] != subs[k].type || model.joint_axis[i] != Vector3d::Unit(subs[k].axis) ||
+        model.joint_names[i] != joint + "_" + subs[k].suffix)
+      in.refuse("sub-body " + std::to_string(k) + " of the multi-dof joint '" + joint + "' must be joint '" + joint +
+                "_" + subs[k].suffix + "' of its type and axis");
+    model.joint_motion[i].setZero();
+    model.joint_motion[i][subs[k].type == JointType::Revolute ? subs[k].axis : 3 + subs[k].axis] = 1.0;
+  }
+  model.joint_first[first + m - 1] = first;
+  model.multi_dof_first.push_back(first);
+  model.multi_dof_names.push_back(joint);
+  return first + m;
+}
+
+// The multi-dof joints, from their sub-bodies' configurations
+void read_multi_dof_joints(Reader& in, Model& model) {
+  for (int i = 0; i < model.nbodies();) {
+    const JointConfiguration c = model.configuration[i];
+    if (c == JointConfiguration::Scalar) {
+      ++i;
+    } else if (c == JointConfiguration::Rigid) {
+      in.at("body " + std::to_string(i) + " '" + model.body_names[i] + "'");
+      in.refuse("a rigid sub-body must follow the first sub-body of a multi-dof joint");
+    } else {
+      i = read_multi_dof_joint(in, model, i);
+    }
+  }
 }
 
 void write_tree(Writer& out, const Model& model) {
@@ -282,6 +345,7 @@ void read_tree(Reader& in, Model& model) {
   in.at("tree");
   const std::size_t n = in.count("body count", body_bytes);
   for (std::size_t i = 0; i < n; ++i) read_body(in, model, static_cast<int>(i));
+  read_multi_dof_joints(in, model);
   std::set<std::string> joints;
   for (int i = 0; i < model.nbodies(); ++i)
     if (!joints.insert(model.joint_names[i]).second) {

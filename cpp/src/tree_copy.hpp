@@ -2,6 +2,7 @@
 // can be inserted into a copy of its tree (rotor bodies, motor bodies).
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "robodyn/model.hpp"
@@ -17,6 +18,34 @@ inline Matrix3d rotation_z_to(const Vector3d& a) {
   Matrix3d R;
   R << x, a.cross(x), a;
   return R;
+}
+
+/// A multi-dof joint's sub-bodies, one per velocity coordinate in Pinocchio's order: the suffix of
+/// their names, whether they slide, and the child-frame axis they move along or about.
+struct SubBody {
+  const char* suffix;
+  JointType type;
+  int axis;
+};
+inline constexpr SubBody kFreeFlyer[] = {{"tx", JointType::Prismatic, 0}, {"ty", JointType::Prismatic, 1},
+                                         {"tz", JointType::Prismatic, 2}, {"rx", JointType::Revolute, 0},
+                                         {"ry", JointType::Revolute, 1},  {"rz", JointType::Revolute, 2}};
+inline constexpr SubBody kSpherical[] = {{"rx", JointType::Revolute, 0}, {"ry", JointType::Revolute, 1},
+                                         {"rz", JointType::Revolute, 2}};
+inline constexpr SubBody kPlanar[] = {{"tx", JointType::Prismatic, 0}, {"ty", JointType::Prismatic, 1},
+                                      {"rz", JointType::Revolute, 2}};
+
+/// The sub-bodies of the multi-dof joint of configuration c (FreeFlyer, Spherical or Planar).
+inline const SubBody* sub_bodies(JointConfiguration c) {
+  return c == JointConfiguration::FreeFlyer ? kFreeFlyer : c == JointConfiguration::Spherical ? kSpherical : kPlanar;
+}
+inline int sub_body_count(JointConfiguration c) { return c == JointConfiguration::FreeFlyer ? 6 : 3; }
+
+/// The joint type of a multi-dof joint's configuration (FreeFlyer, Spherical or Planar).
+inline JointType multi_dof_type(JointConfiguration c) {
+  return c == JointConfiguration::FreeFlyer ? JointType::FreeFlyer
+         : c == JointConfiguration::Spherical ? JointType::Spherical
+                                              : JointType::Planar;
 }
 
 /// The frame that carries body i: its parent body, or the base.
@@ -46,16 +75,26 @@ inline BodyInertia user_inertia(const Model& model, int i) {
   return {I.m, U.R.transpose() * (c - U.p), U.R.transpose() * Ic * U.R};
 }
 
-/// Adds to `out` a copy of body i of `model` (its parent is already in `out`). Returns its index.
+/// Adds to `out` a copy of body i of `model` (its parent is already in `out`): its 1-dof joint, or
+/// the whole multi-dof joint whose first sub-body it is, placed by i's X_tree and carrying the last
+/// sub-body's name, inertia and user frame. Returns the index of the (last) body added.
 inline int copy_body(const Model& model, int i, Model& out) {
-  return out.add_body(model.body_names[i], parent_frame(model, i), model.joint_names[i], model.joint_type[i],
-                      Vector3d::UnitZ(), joint_frame(model, i), user_inertia(model, i), model.limits[i],
-                      model.user_frame[i], InertiaCheck::Finite);  // as the model holds it
+  const JointConfiguration c = model.configuration[i];
+  if (c == JointConfiguration::Scalar)
+    return out.add_body(model.body_names[i], parent_frame(model, i), model.joint_names[i], model.joint_type[i],
+                        Vector3d::UnitZ(), joint_frame(model, i), user_inertia(model, i), model.limits[i],
+                        model.user_frame[i], InertiaCheck::Finite);  // as the model holds it
+  const int last = i + sub_body_count(c) - 1;
+  const auto joint = std::find(model.multi_dof_first.begin(), model.multi_dof_first.end(), i);
+  return out.add_body(model.body_names[last], parent_frame(model, i),
+                      model.multi_dof_names[joint - model.multi_dof_first.begin()], multi_dof_type(c), Vector3d::UnitZ(), joint_frame(model, i), user_inertia(model, last),
+                      model.limits[i], model.user_frame[last], InertiaCheck::Finite);
 }
 
 /// A copy of the tree and frames of `model` (name and gravity too), rebuilt in the order of
-/// creation of its frames; before_body(out, i) runs just before body i is added. The end
-/// effector, motors, friction and coordinate map are left to the caller.
+/// creation of its frames; before_body(out, i) runs just before body i is added (a multi-dof
+/// joint's first sub-body: before the joint). The end effector, motors, friction and coordinate
+/// map are left to the caller.
 template <typename BeforeBody>
 Model copy_tree(const Model& model, BeforeBody&& before_body) {
   Model out(model.frames[0].name);
@@ -64,6 +103,7 @@ Model copy_tree(const Model& model, BeforeBody&& before_body) {
   for (std::size_t k = 1; k < model.frames.size(); ++k) {
     const Frame& f = model.frames[k];
     if (f.body >= 0 && f.name == model.body_names[f.body]) {
+      if (model.configuration[f.body] == JointConfiguration::Rigid) continue;  // added with its joint
       before_body(out, f.body);
       copy_body(model, f.body, out);
     } else {

@@ -1,5 +1,6 @@
 // A model written as URDF text (robodyn::urdf::to_string). docs/architecture.md, "URDF export",
 // describes what is written, what is lost and the names of the links added.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -132,6 +133,7 @@ class Writer {
   Writer(const Model& model, std::vector<std::string>& lost) : model_(model), lost_(lost) {
     for (const Frame& f : model.frames) link_names_.insert(f.name);
     joint_names_.insert(model.joint_names.begin(), model.joint_names.end());
+    joint_names_.insert(model.multi_dof_names.begin(), model.multi_dof_names.end());
   }
 
   std::string write() {
@@ -148,9 +150,11 @@ class Writer {
     out_ << "  <link name=" << quoted(model_.frames[0].name) << "/>\n";
     for (std::size_t k = 1; k < model_.frames.size(); ++k) {
       const Frame& f = model_.frames[k];
-      if (f.body >= 0 && f.name == model_.body_names[f.body])
-        write_body(f.body);
-      else
+      if (f.body >= 0 && f.name == model_.body_names[f.body]) {
+        const JointConfiguration c = model_.configuration[f.body];
+        if (c == JointConfiguration::Scalar) write_body(f.body);
+        else if (c != JointConfiguration::Rigid) write_multi_dof(f.body);  // its later sub-bodies with it
+      } else
         write_fixed(f.name, f.body < 0 ? model_.frames[0].name : model_.body_names[f.body], f.placement, "");
     }
     out_ << "</robot>\n";
@@ -241,6 +245,62 @@ class Writer {
     } else {
       write_link(body, &inertia);
       write_joint(i, parent, body, compose(J, U), U.R.transpose().col(2));
+    }
+  }
+
+  // the multi-dof joint whose first sub-body is `first`, as the loader reads it back: a floating
+  // joint at the body frame; a planar joint at the body frame with the axis whose frame the loader
+  // turns by detail::rotation_z_to, the body frame off it on "<body>_axis" (as write_body's); a
+  // spherical joint, which URDF lacks, as a fixed joint at the identity
+  void write_multi_dof(int first) {
+    const JointConfiguration c = model_.configuration[first];
+    const int last = first + detail::sub_body_count(c) - 1;
+    const Placement J = detail::joint_frame(model_, first);
+    const Placement& U = model_.user_frame[last];
+    const BodyInertia inertia = detail::user_inertia(model_, last);
+    const std::string& body = model_.body_names[last];
+    const std::string parent = detail::parent_frame(model_, first);
+    const auto k = std::find(model_.multi_dof_first.begin(), model_.multi_dof_first.end(), first);
+    const std::string& name = model_.multi_dof_names[k - model_.multi_dof_first.begin()];
+    note_multi_dof(first, last, name);
+    if (c == JointConfiguration::Spherical) {
+      lost_.push_back("joint '" + name + "' is spherical, which URDF has not: written as a fixed joint at the identity");
+      write_fixed(body, parent, compose(J, U), name, &inertia);
+      return;
+    }
+    const bool planar = c == JointConfiguration::Planar;
+    const Vector3d axis = U.R.transpose().col(2);
+    const Matrix3d R = planar ? detail::rotation_z_to(axis) : Matrix3d::Identity();
+    if (U.p == Vector3d::Zero() && U.R.transpose() == R) {
+      write_link(body, &inertia);
+      write_multi_dof_joint(name, planar, parent, body, compose(J, U), axis);
+    } else {
+      const std::string axis_link = unique(body + "_axis", link_names_);
+      write_link(axis_link, nullptr);
+      write_multi_dof_joint(name, planar, parent, axis_link, J, Vector3d::UnitZ());
+      write_fixed(body, axis_link, U, "", &inertia);
+    }
+  }
+
+  void write_multi_dof_joint(const std::string& name, bool planar, const std::string& parent, const std::string& child,
+                             const Placement& placement, const Vector3d& axis) {
+    out_ << "  <joint name=" << quoted(name) << " type=\"" << (planar ? "planar" : "floating") << "\">\n    <parent link="
+         << quoted(parent) << "/>\n    <child link=" << quoted(child) << "/>\n    " << origin(placement) << "\n";
+    if (planar) out_ << "    <axis xyz=\"" << triple(axis) << "\"/>\n";
+    out_ << "  </joint>\n";
+  }
+
+  // what a multi-dof joint's coordinates hold that URDF's floating and planar joints cannot
+  void note_multi_dof(int first, int last, const std::string& name) {
+    const JointLimits& l = model_.limits[first];
+    if (!std::isinf(l.lower) || !std::isinf(l.upper) || !std::isinf(l.velocity) || !std::isinf(l.effort))
+      lost_.push_back("joint '" + name + "': the limits of a multi-dof joint are not written");
+    for (int i = first; i <= last && model_.has_friction(); ++i) {
+      const JointFriction& f = model_.friction[i];
+      if (f.viscous != 0.0 || f.coulomb_pos != 0.0 || f.coulomb_neg != 0.0 || f.breakaway != 0.0 || f.sigma0 != 0.0) {
+        lost_.push_back("joint '" + name + "': the friction of a multi-dof joint is not written");
+        return;
+      }
     }
   }
 

@@ -99,10 +99,11 @@ std::string one_joint(const std::string& type, const std::string& extra = "") {
 
 void bad_urdf() {
   CHECK(urdf::load_string(one_joint("revolute")).dof() == 1);
-  CHECK_THROWS(urdf::load_string(one_joint("floating")), ModelError, "'hinge'");
-  CHECK_THROWS(urdf::load_string(one_joint("floating")), ModelError, "floating");
-  CHECK_THROWS(urdf::load_string(one_joint("planar")), ModelError, "'hinge'");
-  CHECK_THROWS(urdf::load_string(one_joint("planar")), ModelError, "planar");
+  CHECK(urdf::load_string(one_joint("floating")).nv() == 6 && urdf::load_string(one_joint("floating")).nq() == 7);
+  CHECK(urdf::load_string(one_joint("planar")).nv() == 3 && urdf::load_string(one_joint("planar")).nq() == 4);
+  urdf::Options floating;
+  floating.floating_base = true;
+  CHECK(urdf::load_string(one_joint("revolute"), floating).nv() == 7);
   CHECK_THROWS(urdf::load_string(one_joint("spherical")), ModelError, "hinge");
   CHECK_THROWS(urdf::load_string(one_joint("revolute", "<origin xyz=\"0 0 x\"/>")), ModelError, "malformed URDF");
   CHECK_THROWS(urdf::load_string("<robot name=\"r\"><link name=\"base\"></robot>"), ModelError, "malformed URDF");

@@ -177,9 +177,9 @@ std::string with_version(std::string bytes, std::uint32_t version) {
 void header_is_magic_and_version() {
   const std::string bytes = serialize(planar_2r(Planar2R{0.5, 0.4, 2.0, 1.0, 0.25, 0.2, 0.05, 0.02, 9.81}));
   CHECK(bytes.substr(0, 8) == std::string("\x89robodyn", 8));
-  CHECK(model_format_version == 1 && bytes.substr(8, 4) == std::string("\x01\x00\x00\x00", 4));
-  CHECK_THROWS(deserialize(with_version(bytes, 2)), ModelError,
-               "serialized model: header: format version 2 is unknown; this robodyn reads version 1");
+  CHECK(model_format_version == 2 && bytes.substr(8, 4) == std::string("\x02\x00\x00\x00", 4));
+  CHECK_THROWS(deserialize(with_version(bytes, 1)), ModelError,
+               "serialized model: header: format version 1 is unknown; this robodyn reads version 2");
   CHECK_THROWS(deserialize(with_version(bytes, 0)), ModelError, "format version 0 is unknown");
   CHECK_THROWS(deserialize(with_version(bytes, 0xffffffffu)), ModelError, "format version 4294967295 is unknown");
   for (std::size_t k = 0; k < 8; ++k) {

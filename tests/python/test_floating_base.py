@@ -269,3 +269,132 @@ def test_bad_planar_axis_and_universe_link_are_refused():
     assert rd.Robot.from_urdf(universe).nv == 0
     with pytest.raises(ValueError, match="link named 'universe'"):
         rd.Robot.from_urdf(universe, floating_base=True)
+
+
+# ---- copies, pickles and URDF export of floating models ----
+
+def _states(robot, count=3, seed=0):
+    """Random configurations (unit quaternions, angles in [-1, 1]), velocities and accelerations."""
+    rng = np.random.default_rng(seed)
+    neutral = rd._core.neutral(robot.model)
+    for _ in range(count):
+        q = rd._core.integrate(robot.model, neutral[None], rng.uniform(-1.0, 1.0, (1, robot.nv)))[0]
+        yield q, rng.normal(size=robot.nv), rng.normal(size=robot.nv)
+
+
+def _dynamics(robot, q, v, a):
+    return [robot.inverse_dynamics(q, v, a), robot.mass_matrix(q), robot.forward_dynamics(q, v, a),
+            robot.gravity_torque(q), robot.centroidal_momentum_matrix(q), robot.center_of_mass(q),
+            robot.jacobian(q, robot.end_effector)]
+
+
+def _coded(head="spherical"):
+    """A robot built in code: a free-flyer and a planar joint whose body frames are off their joint
+    frames, and a `head` joint (joint names in the order of the bodies, which a reloaded URDF keeps:
+    urdfdom orders a link's children by joint name)."""
+    coded = rd.Robot()
+    turn = np.eye(4)
+    turn[:3, :3] = random_urdf._rotation([0.3, -0.5, 1.1])
+    turn[:3, 3] = [0.1, -0.2, 0.3]
+    coded.add_body("trunk", "base", "floating", joint_name="j1_trunk", origin=turn, body_origin=turn, mass=3.0,
+                   com=(0.1, 0, 0), inertia=np.diag([0.2, 0.3, 0.4]))
+    coded.add_body("head", "trunk", head, joint_name="j2_head", origin=turn, mass=1.0,
+                   inertia=np.diag([0.01, 0.02, 0.025]))
+    coded.add_body("cart", "trunk", "planar", joint_name="j3_cart", origin=turn, body_origin=turn, mass=0.5,
+                   inertia=np.diag([0.01, 0.01, 0.015]))
+    coded.add_body("arm", "cart", "revolute", joint_name="j4_arm", axis=(0, 1, 1), origin=turn, mass=0.7,
+                   inertia=np.diag([0.01, 0.02, 0.025]))
+    return coded
+
+
+def _robots():
+    """A floating anymal, a random tree of free-flyers and planar joints, and a robot built in code
+    with a spherical joint and a free-flyer whose body frame is off its joint frame."""
+    anymal = _load(example_robots_dir() / "anymal_b_simple_description" / "robots" / "anymal.urdf",
+                   floating_base=True)
+    tree = _load(random_urdf.random_multi_dof_urdf(8, 1)[0])
+    return {"anymal": anymal, "tree": tree, "coded": _coded()}
+
+
+ROBOTS = _robots()
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_tree_model_copies_the_multi_dof_joints(name):
+    robot = ROBOTS[name]
+    tree = rd.Robot.from_model(rd._core.tree_model(robot.model))
+    assert tree.model.multi_dof_names == robot.model.multi_dof_names
+    assert tree.model.multi_dof_first == robot.model.multi_dof_first and tree.frame_names == robot.frame_names
+    for q, v, a in _states(robot):
+        for x, y in zip(_dynamics(tree, q, v, a), _dynamics(robot, q, v, a)):
+            assert relative_error(x, y) <= 1e-13
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_pickles_and_model_bytes_are_the_same_model_bit_for_bit(name):
+    robot = ROBOTS[name]
+    copied = pickle.loads(pickle.dumps(robot))
+    data = rd._core.serialize_model(robot.model)
+    assert rd._core.serialize_model(copied.model) == data
+    assert rd._core.serialize_model(rd._core.deserialize_model(data)) == data
+    assert copied.model.multi_dof_names == robot.model.multi_dof_names
+    assert [c.name for c in copied.model.configurations] == [c.name for c in robot.model.configurations]
+    for q, v, a in _states(robot):
+        for x, y in zip(_dynamics(copied, q, v, a), _dynamics(robot, q, v, a)):
+            assert np.array_equal(x, y)
+
+
+def test_corrupt_multi_dof_joints_are_refused():
+    robot = ROBOTS["coded"]
+    data = rd._core.serialize_model(robot.model)
+    configurations = [c.value for c in robot.model.configurations]
+    assert configurations[:6] == [1, 4, 4, 4, 4, 4]
+    # the first body's configuration field: after the header, name, gravity, body count, its name,
+    # joint name, parent and joint type
+    m = robot.model
+    at = 8 + 4 + 8 + len(m.name) + 24 + 8 + 8 + len(m.body_names[0]) + 8 + len(m.joint_names[0]) + 4 + 4
+    assert data[at:at + 4] == (1).to_bytes(4, "little")
+    for value, message in [(0, "a rigid sub-body must follow the first sub-body of a multi-dof joint"),
+                           (2, "body 0 'trunk_tx': the joint name of a multi-dof joint's first sub-body must end in '_rx'"),
+                           (4, "a rigid sub-body must follow"), (5, "configuration 5 is not 0 to 4")]:
+        with pytest.raises(ValueError, match=message):
+            rd._core.deserialize_model(data[:at] + value.to_bytes(4, "little") + data[at + 4:])
+
+
+def _exported(robot):
+    xml, lost = rd._core.urdf_to_string(robot.model)
+    return xml, lost
+
+
+def test_urdf_export_writes_floating_and_planar_joints():
+    """Exported and reloaded: the same dynamics to 1e-12 (the floating base's "universe" link and
+    root_joint give the same free-flyer without floating_base)."""
+    for robot in (ROBOTS["anymal"], ROBOTS["tree"], _coded(head="revolute")):
+        xml, lost = _exported(robot)
+        assert not [line for line in lost if "multi-dof" in line or "spherical" in line]
+        again = _load(xml)
+        assert again.model.multi_dof_names == robot.model.multi_dof_names and again.nq == robot.nq
+        again.end_effector = robot.end_effector
+        for q, v, a in _states(robot):
+            for x, y in zip(_dynamics(again, q, v, a), _dynamics(robot, q, v, a)):
+                assert relative_error(x, y) <= 1e-12
+    assert 'type="floating"' in _exported(ROBOTS["anymal"])[0] and 'type="planar"' in _exported(ROBOTS["tree"])[0]
+
+
+def test_urdf_export_of_a_spherical_joint_is_lost():
+    xml, lost = _exported(ROBOTS["coded"])
+    assert "joint 'j2_head' is spherical, which URDF has not: written as a fixed joint at the identity" in lost
+    again = _load(xml)
+    # off their joints' frames, the free-flyer and the planar joint move "<body>_axis" links
+    assert again.model.multi_dof_names == ["j1_trunk", "j3_cart"] and again.nv == ROBOTS["coded"].nv - 3
+    assert {"trunk_axis", "cart_axis"} <= set(again.body_names)
+
+
+def test_rotor_bodies_and_reduced_elastic_models_refuse_multi_dof_joints():
+    robot = ROBOTS["coded"]
+    with pytest.raises(ValueError, match="with_rotor_bodies: not available on a model with multi-dof joints"):
+        n = robot.nv
+        rd._core.with_rotor_bodies(robot.model, np.full(n, 1e-4), np.full(n, 50.0), np.zeros(n), np.zeros(n),
+                                   rd._core.RotorCoordinates.Rigid)
+    with pytest.raises(ValueError, match="reduced_elastic_model: not available on a model with multi-dof joints"):
+        rd._core.reduced_elastic_model(robot.model, np.ones(robot.nv))

@@ -3,10 +3,10 @@ naming the element at fault; never a crash, a hang or a silently altered model.
 
 Three generators (hypothesis, derandomized: the same examples in every run; set
 ROBODYN_FUZZ_EXAMPLES=<n> for a longer random campaign):
-- well-formed robots (random trees of revolute, continuous, prismatic and fixed joints, massless
-  links, rods, point masses) with one defect each from DEFECTS: the loader refuses them, naming
-  the link or joint; without a defect it accepts them and the model has the text's joints,
-  limits and total mass;
+- well-formed robots (random trees of revolute, continuous, prismatic, fixed, floating and planar
+  joints, massless links, rods, point masses; fixed or floating bases) with one defect each from
+  DEFECTS: the loader refuses them, naming the link or joint; without a defect it accepts them and
+  the model has the text's joints, limits and total mass;
 - byte-level mutations of valid texts (truncations, deletions, insertions, duplications): a
   Robot with finite, physical values, or a ValueError;
 - numbers written every way a number can be written (and many ways it cannot): accepted exactly
@@ -102,6 +102,14 @@ class Description:
         return [j for j in self.joints if j.type != "fixed"]
 
 
+# the coordinates of a moving joint: one, or those of a free-flyer and a planar joint
+MULTI_DOF = {"floating": ("tx", "ty", "tz", "rx", "ry", "rz"), "planar": ("tx", "ty", "rz")}
+
+
+def coordinates(joint: Joint) -> list:
+    return [f"{joint.name}_{s}" for s in MULTI_DOF[joint.type]] if joint.type in MULTI_DOF else [joint.name]
+
+
 def text(x: float) -> str:
     return repr(float(x))
 
@@ -139,13 +147,14 @@ def link_strategy(draw, name: str) -> Link:
 
 
 @st.composite
-def joint_strategy(draw, name: str, parent: str, child: str) -> Joint:
-    kind = draw(st.sampled_from(["revolute", "continuous", "prismatic", "fixed"]))
+def joint_strategy(draw, name: str, parent: str, child: str, multi_dof: bool = True) -> Joint:
+    kinds = ["revolute", "continuous", "prismatic", "fixed"] + (["floating", "planar"] if multi_dof else [])
+    kind = draw(st.sampled_from(kinds))
     axis = draw(st.lists(finite, min_size=3, max_size=3).filter(lambda a: np.linalg.norm(a) > 1e-3))
     lower = draw(st.floats(-3.0, 0.0))
     limit = {"lower": text(lower), "upper": text(lower + draw(st.floats(0.0, 3.0))),
              "velocity": text(draw(st.floats(0.0, 10.0))), "effort": text(draw(st.floats(0.0, 100.0)))}
-    if kind in ("continuous", "fixed") and draw(st.booleans()):
+    if kind in ("continuous", "fixed", "floating", "planar") and draw(st.booleans()):
         limit = None
     dynamics = None
     if kind != "fixed" and draw(st.booleans()):
@@ -161,10 +170,12 @@ RICH_LIMIT = {"lower": "-1", "upper": "1", "velocity": "1", "effort": "1"}
 @st.composite
 def descriptions(draw, max_links: int = 7, rich: bool = False) -> Description:
     """A tree: link k > 0 hangs from a link before it through joint j{k}. `rich`: at least three
-    links, link1 and link2 with mass, j1 revolute and j2 prismatic (every defect applies)."""
+    links, link1 and link2 with mass, j1 revolute and j2 prismatic and no floating or planar joint
+    (every defect applies, the mimic ones too)."""
     n = draw(st.integers(3 if rich else 1, max_links))
     links = [draw(link_strategy(f"link{k}")) for k in range(n)]
-    joints = [draw(joint_strategy(f"j{k}", f"link{draw(st.integers(0, k - 1))}", f"link{k}")) for k in range(1, n)]
+    joints = [draw(joint_strategy(f"j{k}", f"link{draw(st.integers(0, k - 1))}", f"link{k}", not rich))
+              for k in range(1, n)]
     if rich:
         for k in (1, 2):
             if links[k].mass is None:
@@ -174,8 +185,11 @@ def descriptions(draw, max_links: int = 7, rich: bool = False) -> Description:
     return Description(links, joints)
 
 
-def moved_links(d: Description) -> set:
-    """The links that some moving joint carries (the others are welded to the fixed base)."""
+def moved_links(d: Description, floating_base: bool = False) -> set:
+    """The links that some moving joint carries (the others are welded to the fixed base; a
+    floating base carries them all)."""
+    if floating_base:
+        return {link.name for link in d.links}
     parent_joint = {j.child: j for j in d.joints}
     moved = set()
     for link in d.links:
@@ -188,16 +202,17 @@ def moved_links(d: Description) -> set:
     return moved
 
 
-def check_matches(robot: rd.Robot, d: Description) -> None:
-    """The model has the text's moving joints, limits and mass (links welded to the base are part
-    of the fixed base and do not enter the dynamics)."""
-    moving = d.moving()
-    assert robot.dof == len(moving)
-    assert sorted(robot.joint_names) == sorted(j.name for j in moving)
-    moved = moved_links(d)
+def check_matches(robot: rd.Robot, d: Description, floating_base: bool = False) -> None:
+    """The model has the text's moving joints (a floating base's root_joint first), limits and
+    mass (links welded to a fixed base are part of it and do not enter the dynamics)."""
+    moving = d.moving() + ([Joint("root_joint", "floating", "", "")] if floating_base else [])
+    names = [c for j in moving for c in coordinates(j)]
+    assert robot.dof == len(names) and robot.nq == robot.dof + sum(j.type in MULTI_DOF for j in moving)
+    assert sorted(robot.joint_names) == sorted(names)
+    moved = moved_links(d, floating_base)
     mass = sum(float(link.mass) for link in d.links if link.mass is not None and link.name in moved)
     assert robot.total_mass == pytest.approx(mass, rel=1e-12, abs=1e-12)
-    by_name = {j.name: j for j in moving}
+    by_name = {c: j for j in moving for c in coordinates(j)}
     limits = robot.limits
     for i, name in enumerate(robot.joint_names):
         j = by_name[name]
@@ -205,14 +220,14 @@ def check_matches(robot: rd.Robot, d: Description) -> None:
             assert limits.lower[i] == float(j.limit["lower"]) and limits.upper[i] == float(j.limit["upper"])
         else:
             assert limits.lower[i] == -np.inf and limits.upper[i] == np.inf
-    M = robot.mass_matrix(np.zeros(robot.dof))
+    M = robot.mass_matrix(rd._core.neutral(robot.model))
     assert np.all(np.isfinite(M)) and np.array_equal(M, M.T)
 
 
-@given(descriptions())
+@given(descriptions(), st.booleans())
 @fuzz(150)
-def test_well_formed_robots_load_as_written(d):
-    check_matches(rd.Robot.from_urdf(d.xml()), d)
+def test_well_formed_robots_load_as_written(d, floating_base):
+    check_matches(rd.Robot.from_urdf(d.xml(), floating_base=floating_base), d, floating_base)
 
 
 # ---- one defect each: refused, naming the element ----
@@ -310,7 +325,7 @@ def defect_joint_type(d, draw):
     joint = first(d)
     if joint is None:
         return None
-    _set_joint(d, joint, type=draw(st.sampled_from(["screw", "ball", "Revolute", "", "floating", "planar"])))
+    _set_joint(d, joint, type=draw(st.sampled_from(["screw", "ball", "spherical", "Revolute", "", "Floating"])))
     return joint.name
 
 
@@ -319,6 +334,12 @@ def defect_zero_axis(d, draw):
     if joint is None:
         return None
     _set_joint(d, joint, axis=draw(st.sampled_from(["0 0 0", "0.0 -0.0 0", "1e-300 0 0"])))
+    return joint.name
+
+
+def defect_planar_zero_axis(d, draw):
+    joint = first(d, ("revolute", "prismatic"))
+    _set_joint(d, joint, type="planar", limit=None, axis=draw(st.sampled_from(["0 0 0", "0.0 -0.0 0", "1e-300 0 0"])))
     return joint.name
 
 
@@ -426,6 +447,15 @@ def defect_mimic_unknown_joint(d, draw):
     return "no_such_joint"
 
 
+def defect_mimic_with_a_floating_joint(d, draw):
+    """A mimic joint in a robot with a floating joint (not available yet: mimic=False loads it)."""
+    _set_joint(d, d.joints[0], type=draw(st.sampled_from(["floating", "planar"])), limit=None)
+    d.links.append(Link("follower_link"))
+    d.joints.append(Joint("follower", "revolute", d.joints[1].child, "follower_link", limit=dict(RICH_LIMIT),
+                          mimic={"joint": d.joints[1].name}))
+    return "follower"
+
+
 def defect_cycle_through_root(d, draw):
     """Every link has a parent: no root."""
     if len(d.links) < 2:
@@ -450,10 +480,10 @@ def defect_missing_link(d, draw):
 DEFECTS = {f.__name__[len("defect_"):]: f for f in [
     defect_bad_mass, defect_negative_mass, defect_no_mass_element, defect_bad_inertia_number,
     defect_missing_inertia_component, defect_indefinite_inertia, defect_bad_com, defect_joint_type,
-    defect_zero_axis, defect_bad_axis, defect_bad_origin, defect_reversed_limits, defect_negative_effort,
+    defect_zero_axis, defect_planar_zero_axis, defect_bad_axis, defect_bad_origin, defect_reversed_limits, defect_negative_effort,
     defect_bad_limit_number, defect_missing_limit, defect_bad_dynamics, defect_duplicate_link,
     defect_duplicate_joint, defect_second_parent, defect_mimic_cycle, defect_mimic_unknown_joint,
-    defect_cycle_through_root, defect_disconnected_link,
+    defect_mimic_with_a_floating_joint, defect_cycle_through_root, defect_disconnected_link,
     defect_missing_link]}
 
 
@@ -516,12 +546,13 @@ def mutated(draw) -> str:
 def check_physical(robot: rd.Robot) -> None:
     """Finite, non-negative masses; M(q) finite and symmetric; forward dynamics finite or refused."""
     assert np.all(np.isfinite(robot.masses)) and np.all(robot.masses >= 0.0)
-    q = np.full(robot.dof, 0.3)
+    v = np.full(robot.nv, 0.3)
+    q = rd._core.integrate(robot.model, rd._core.neutral(robot.model)[None], v[None])[0]  # 0.3 on 1-dof joints
     M = robot.mass_matrix(q)
     assert np.all(np.isfinite(M)) and np.array_equal(M, M.T)
-    assert np.all(np.isfinite(robot.inverse_dynamics(q, q, q)))
+    assert np.all(np.isfinite(robot.inverse_dynamics(q, v, v)))
     try:
-        qdd = robot.forward_dynamics(q, q, q, method="cholesky")
+        qdd = robot.forward_dynamics(q, v, v, method="cholesky")
     except ValueError as error:
         assert "positive definite" in str(error)
     else:

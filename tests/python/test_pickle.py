@@ -177,15 +177,15 @@ def string_end(data: bytes, at: int) -> int:
 def body_offsets(data: bytes) -> list:
     """Per body, where its parent (int32), mass and rotational inertia (f64) start: after the
     header, the model's name, gravity (3 f64) and the body count, each body is its name and joint
-    name, parent and joint type (int32), X_tree (12 f64), m (1), h (3), I (9), the user frame
-    (12), the axis (3) and the limits (4)."""
+    name, parent, joint type and configuration (int32), X_tree (12 f64), m (1), h (3), I (9), the
+    user frame (12), the axis (3) and the limits (4)."""
     at = string_end(data, HEADER) + 3 * 8
     count, at = u64(data, at), at + 8
     bodies = []
     for _ in range(count):
         at = string_end(data, string_end(data, at))
-        bodies.append({"parent": at, "mass": at + 8 + 12 * 8, "I": at + 8 + 16 * 8})
-        at += 8 + 44 * 8
+        bodies.append({"parent": at, "mass": at + 12 + 12 * 8, "I": at + 12 + 16 * 8})
+        at += 12 + 44 * 8
     return bodies
 
 
@@ -213,15 +213,15 @@ def spliced(data: bytes, at: int, value: bytes) -> bytes:
 
 def test_wrong_magic_and_unknown_version_are_refused():
     data = planar_2r_bytes()
-    assert data.startswith(MAGIC) and int.from_bytes(data[8:12], "little") == 1
+    assert data.startswith(MAGIC) and int.from_bytes(data[8:12], "little") == 2
     for bad in (b"\x89robodyX", b"GIF89a..", b"\x00" * 8):
         assert refusal(bad + data[8:]) == (
             "serialized model: header: not a robodyn model (it does not start with the magic bytes \\x89robodyn)")
     assert refusal(b"<?xml") == (
         "serialized model: header: not a robodyn model (it does not start with the magic bytes \\x89robodyn)")
-    for version in (0, 2, 7, 2**32 - 1):
+    for version in (0, 1, 3, 7, 2**32 - 1):
         assert refusal(spliced(data, 8, version.to_bytes(4, "little"))) == (
-            f"serialized model: header: format version {version} is unknown; this robodyn reads version 1")
+            f"serialized model: header: format version {version} is unknown; this robodyn reads version 2")
 
 
 TRUNCATED = re.compile(r"serialized model: (.+), (.+) at byte (\d+): (?:truncated: needs (\d+) bytes, (\d+) remain"

@@ -274,8 +274,7 @@ TWO_PARENTS = urdf(link("base"), link("a"), link("b"), joint("j1", "revolute", "
 BAD_URDFS = {
     "malformed XML": (urdf(link("base"), '<link name="forearm">'), naming("malformed", "link")),
     "unknown joint type": (arm("screw"), naming("shoulder", "screw")),
-    "floating joint": (arm("floating"), naming("shoulder", "floating")),
-    "planar joint": (arm("planar"), naming("shoulder", "planar")),
+    "planar joint about a zero axis": (arm("planar", axis="0 0 0"), naming("shoulder", "planar", "axis")),
     "negative mass": (arm(mass="-1"), naming("forearm", "mass")),
     "zero axis": (arm(axis="0 0 0"), naming("shoulder", "axis")),
     "lower above upper": (arm(limits=limit(lower="1", upper="-1")), naming("shoulder", "limits")),

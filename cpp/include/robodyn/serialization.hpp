@@ -12,7 +12,7 @@ namespace robodyn {
 
 /// The version that serialize writes and the only one deserialize reads. It is raised whenever
 /// the layout changes (a field added, removed or read differently).
-constexpr std::uint32_t model_format_version = 1;
+constexpr std::uint32_t model_format_version = 2;
 
 /// `model` as bytes: the 8-byte magic "\x89robodyn", the format version (uint32), then every
 /// field that is not derived from others, little-endian (doubles as their IEEE-754 bits, int32,
