@@ -274,18 +274,10 @@ void read_body(Reader& in, Model& model, int i) {
   model.joint_names.push_back(joint_name);
   model.parent.push_back(parent);
   model.joint_type.push_back(type == 1 ? JointType::Prismatic : JointType::Revolute);
-<<<<<<< HEAD
-  model.configuration.push_back(JointConfiguration::Scalar);
-  model.joint_first.push_back(model.nbodies() - 1);
-  Vector6d S = Vector6d::Zero();
-  S[type == 1 ? 5 : 2] = 1.0;
-  model.joint_motion.push_back(S);
-=======
   model.configuration.push_back(static_cast<JointConfiguration>(configuration));
   model.joint_first.push_back(i);
   model.joint_motion.push_back(Vector6d::Zero());
   model.joint_motion.back()[type == 1 ? 5 : 2] = 1.0;
->>>>>>> urdf
   model.X_tree.push_back(X);
   model.I.push_back(I);
   model.user_frame.push_back(U);

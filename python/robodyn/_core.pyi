@@ -1005,11 +1005,11 @@ def tree_model(model: Model) -> Model:
     """
     The kinematic tree alone, one coordinate per joint (q_tree): bodies, frames, gravity and end effector, without coordinate map, motors or friction.
     """
-def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool) -> tuple:
+def urdf_load(path: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool, floating_base: bool) -> tuple:
     """
-    A fixed-base model from a URDF file and its warnings: (model, [(kind, message, name, links, on_base, size), ...]). `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>, `strict` refuses unphysical inertias, `mimic` maps <mimic> joints onto their masters.
+    A model from a URDF file and its warnings: (model, [(kind, message, name, links, on_base, size), ...]). `root`/`tip` (empty: the whole tree) extract a chain, `locked_joints` are welded at position 0, `friction` reads <dynamics damping friction>, `strict` refuses unphysical inertias, `mimic` maps <mimic> joints onto their masters, `floating_base` moves the root link by the free-flyer 'root_joint' in the frame 'universe'.
     """
-def urdf_load_string(xml: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool) -> tuple:
+def urdf_load_string(xml: str, root: str, tip: str, locked_joints: collections.abc.Sequence[str], gravity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], friction: bool, strict: bool, mimic: bool, floating_base: bool) -> tuple:
     """
     The same as urdf_load from URDF XML text.
     """
