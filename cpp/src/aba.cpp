@@ -16,17 +16,17 @@ namespace {
 
 // ABA's passes over bodies 0..n-1 of a tree (RBDA §7.3 with a fixed frame): qdd of their joints
 // into data.qdd from q, qd, tau, the friction tau_f and the wrenches fext on those bodies (null: none)
-template <typename S>
+template <bool MultiDof, typename S>
 void articulated_body(const Model& model, DataTpl<S>& data, const Eigen::Ref<const VectorX<S>>& q,
                       const Eigen::Ref<const VectorX<S>>& qd, const Eigen::Ref<const VectorX<S>>& tau,
                       const VectorX<S>* tau_f, const ExternalForces* fext, int n) {
   using detail::all_positive;
-  const bool multi_dof = model.has_multi_dof_joints();
+  constexpr bool multi_dof = MultiDof;
   // pass 1: placements, joint axes s_i, velocities, velocity-product accelerations, rigid-body
   // inertias and bias forces, all in base coordinates
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    detail::place_body(model, data, i, q.data());
+    detail::place_body(model, data, i, q.data(), multi_dof);
     const Vector6<S>& s = data.s0[i] = detail::joint_axis_in_base(model, data, i);
     const Vector6<S> vJ = s * qd[data.idx_v[i]];
     Vector6<S>& v = data.v[i];
@@ -82,8 +82,11 @@ namespace detail {
 
 void aba_leading(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd,
                  const ConstVectorRef& tau, int n, const ExternalForces* fext) {
-  articulated_body(model, data, q, qd, tau, model.has_friction() ? &friction_torque(model, data, qd) : nullptr, fext,
-                   n);
+  const VectorXd* tau_f = model.has_friction() ? &friction_torque(model, data, qd) : nullptr;
+  if (model.has_multi_dof_joints())
+    articulated_body<true>(model, data, q, qd, tau, tau_f, fext, n);
+  else
+    articulated_body<false>(model, data, q, qd, tau, tau_f, fext, n);
 }
 
 }  // namespace detail

@@ -49,7 +49,9 @@ inline void velocity_pass(const Model& model, DataTpl<S>& data, const TreeStateT
   const bool multi_dof = model.has_multi_dof_joints();
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i], iv = data.idx_v[i];
-    base_frame(model, data, i, joint_transform(model, data, i, s.q));
+    TransformTpl<S> X;
+    joint_transform(model, data, i, s.q, multi_dof, X);
+    base_frame(model, data, i, X);
     data.v[i] = (p < 0 ? Vector6<S>::Zero() : data.v[p]) + data.s0[i] * s.qd[iv];
     data.sdot0[i] = cross_motion(data.v[i], data.s0[i]);
     data.a[i] = (p < 0 ? Vector6<S>::Zero() : data.a[p]) + data.sdot0[i] * s.qd[iv];

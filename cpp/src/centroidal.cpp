@@ -40,7 +40,12 @@ template <typename S>
 ROBODYN_KERNEL void tree_centroidal_map(const Model& model, DataTpl<S>& data, const S* q, Matrix6X<S>& A) {
   const int n = model.nbodies();
   // forward pass: body frames, S_i and the body inertias in base coordinates
-  for (int i = 0; i < n; ++i) detail::base_frame(model, data, i, detail::joint_transform_at(model, data, i, q));
+  const bool multi_dof = model.has_multi_dof_joints();
+  for (int i = 0; i < n; ++i) {
+    TransformTpl<S> X;
+    detail::joint_transform_at(model, data, i, q, multi_dof, X);
+    detail::base_frame(model, data, i, X);
+  }
   const InertiaTpl<S> total = body_inertias(model, data);
   data.com = total.h / total.m;
   // backward pass: each subtree's composite inertia Ic_j is complete when j is reached

@@ -44,7 +44,9 @@ void tree_coriolis_matrix(const Model& model, DataTpl<S>& data, const detail::Tr
   // forward pass in base coordinates: S_i, v_i, dS_i/dt = v_i x S_i, I_i and B_i
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    detail::base_frame(model, data, i, detail::joint_transform(model, data, i, s.q));
+    TransformTpl<S> X;
+    detail::joint_transform(model, data, i, s.q, multi_dof, X);
+    detail::base_frame(model, data, i, X);
     const Vector6<S>& S_i = data.s0[i];
     data.v[i] = (p < 0 ? Vector6<S>::Zero() : data.v[p]) + S_i * s.qd[data.idx_v[i]];
     data.sdot0[i] = cross_motion(data.v[i], S_i);
@@ -82,7 +84,7 @@ void tree_coriolis_times(const Model& model, DataTpl<S>& data, const detail::Tre
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]), iv = data.idx_v[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
+    const TransformTpl<S>& X = detail::place_joint(model, data, i, s.q, multi_dof);
     Vector6<S> &v = data.v[i], &v_r = data.v_r[i], &a_r = data.a[i];
     v = p < 0 ? Vector6<S>::Zero() : X.apply(data.v[p]);
     v_r = p < 0 ? Vector6<S>::Zero() : X.apply(data.v_r[p]);

@@ -138,13 +138,14 @@ TransformTpl<S> multi_dof_placement(const Model& model, const DataTpl<S>& data, 
 
 // CRBA's frames at q from the joints' sines and cosines (data.sin_q, data.cos_q): the placement
 // of each general body, the turn by q_i + theta_i of each split one (by the angle sum)
-template <typename S>
+template <bool MultiDof, typename S>
 void place_crba_frames(const Model& model, DataTpl<S>& data, const S* q) {
+  constexpr bool multi_dof = MultiDof;
   for (int i = 0; i < model.nbodies(); ++i) {
     const detail::CrbaFrame& b = data.crba_frame[i];
     const int iq = data.idx_q[i];
     data.Ic[i] = b.I;
-    if (model.configuration[i] != JointConfiguration::Scalar) {
+    if (multi_dof && model.configuration[i] != JointConfiguration::Scalar) {
       data.X_crba[i] = multi_dof_placement(model, data, i, q);
       continue;
     }
@@ -202,7 +203,10 @@ void check_model(const Model& model, const Data& data) {
 // M + B_m in the coordinates q from the joints' sines and cosines at the tree's q_tree
 void mass_matrix(const Model& model, Data& data, const double* q_tree) {
   check_model(model, data);
-  place_crba_frames(model, data, q_tree);
+  if (model.has_multi_dof_joints())
+    place_crba_frames<true>(model, data, q_tree);
+  else
+    place_crba_frames<false>(model, data, q_tree);
   if (model.has_coordinate_map()) {
     // M = T^T M_tree T
     tree_crba(model, data, data.M_tree);

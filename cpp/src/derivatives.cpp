@@ -44,18 +44,20 @@ Matrix6<S> body_variation(const Vector6<S>& v, const InertiaTpl<S>& I) {
 // of its last body, and S_j turns with S_i (no S_i x* F_i between them; docs/math.md §1.6). The bodies have the
 // spatial inertias `inertia` (internal frames: model.I, or the unit parameters of the regressor's
 // derivatives). O(N * depth).
-template <typename S>
+template <bool MultiDof, typename S>
 void tree_derivatives(const Model& model, DataTpl<S>& data, const detail::TreeStateTpl<S>& s, bool with_gravity,
                       const std::vector<Inertia>& inertia, MatrixX<S>& dq, MatrixX<S>* dqd) {
   const int n = model.nbodies();
   const bool moving = s.qd != nullptr;
   const Vector6<S> a0 = with_gravity ? detail::base_acceleration<S>(model) : Vector6<S>::Zero();
-  const bool multi_dof = model.has_multi_dof_joints();
+  constexpr bool multi_dof = MultiDof;
   // forward pass: S_i, v_i, a_i, dv_i, da_i, body inertias I_i, forces f_i and B_i
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i], iv = data.idx_v[i];
     const int jp = multi_dof ? model.parent[detail::joint_first_body(model, i)] : p;  // the joint's parent
-    detail::base_frame(model, data, i, detail::joint_transform(model, data, i, s.q));
+    TransformTpl<S> X;
+    detail::joint_transform(model, data, i, s.q, multi_dof, X);
+    detail::base_frame(model, data, i, X);
     const Vector6<S>& S_i = data.s0[i];
     const Vector6<S> v_p = jp < 0 ? Vector6<S>::Zero() : data.v[jp];
     const Vector6<S> a_p = jp < 0 ? a0 : data.a[jp];
@@ -168,10 +170,13 @@ void detail::rigid_derivatives(const Model& model, Data& data, const ConstVector
                                MatrixXd& dq, MatrixXd* dqd) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
   if (!model.has_coordinate_map()) {
-    tree_derivatives(model, data, s, with_gravity, inertia, dq, dqd);
+    if (model.has_multi_dof_joints())
+      tree_derivatives<true>(model, data, s, with_gravity, inertia, dq, dqd);
+    else
+      tree_derivatives<false>(model, data, s, with_gravity, inertia, dq, dqd);
     return;
   }
-  tree_derivatives(model, data, s, with_gravity, inertia, data.dq_tree, dqd ? &data.dqd_tree : nullptr);
+  tree_derivatives<false>(model, data, s, with_gravity, inertia, data.dq_tree, dqd ? &data.dqd_tree : nullptr);
   project(model, data, data.dq_tree, dq);
   if (dqd) project(model, data, data.dqd_tree, *dqd);
 }

@@ -13,12 +13,13 @@ namespace robodyn {
 namespace {
 
 // T = sum_i 1/2 v_i^T I_i v_i, the velocities by the forward pass of RNEA (RBDA Table 5.1)
-template <typename S>
+template <bool MultiDof, typename S>
 ROBODYN_KERNEL S tree_kinetic_energy(const Model& model, DataTpl<S>& data, const detail::TreeStateTpl<S>& s) {
   S T = S(0);
+  constexpr bool multi_dof = MultiDof;
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
+    const TransformTpl<S>& X = detail::place_joint(model, data, i, s.q, multi_dof);
     Vector6<S>& v = data.v[i];
     v = p < 0 ? Vector6<S>::Zero() : X.apply(data.v[p]);
     v[detail::axis_index(model.joint_type[i])] += s.qd[data.idx_v[i]];
@@ -32,7 +33,8 @@ ROBODYN_KERNEL S tree_kinetic_energy(const Model& model, DataTpl<S>& data, const
 double kinetic_energy(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& qd) {
   detail::check_configuration(model, q);
   detail::check_size(model, qd, "qd");
-  double T = tree_kinetic_energy(model, data, detail::to_tree(model, data, q, qd.data(), nullptr));
+  const detail::TreeState s = detail::to_tree(model, data, q, qd.data(), nullptr);
+  double T = model.has_multi_dof_joints() ? tree_kinetic_energy<true>(model, data, s) : tree_kinetic_energy<false>(model, data, s);
   // the rotors' spin: 1/2 qd^T B_m qd
   if (model.has_motors()) {
     data.tmp.noalias() = model.B_m * qd;

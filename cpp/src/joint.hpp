@@ -105,28 +105,48 @@ inline TransformTpl<S> multi_dof_transform(const Model& model, int i, const S* q
 /// joint's configuration (its first sub-body), or fixed (the later ones). Out of line: the 1-dof
 /// joints' loops stay as small as without multi-dof joints.
 template <typename S>
-ROBODYN_OUT_OF_LINE TransformTpl<S> sub_body_transform(const Model& model, const DataTpl<S>& data, int i, const S* q) {
+ROBODYN_OUT_OF_LINE void sub_body_transform(const Model& model, const DataTpl<S>& data, int i, const S* q,
+                                            TransformTpl<S>& X) {
   if (model.configuration[i] == JointConfiguration::Rigid)
-    return TransformTpl<S>{model.X_tree[i].E.template cast<S>(), model.X_tree[i].r.template cast<S>()};
-  return multi_dof_transform(model, i, q + data.idx_q[i]);
+    X = TransformTpl<S>{model.X_tree[i].E.template cast<S>(), model.X_tree[i].r.template cast<S>()};
+  else
+    X = multi_dof_transform(model, i, q + data.idx_q[i]);
 }
 
 /// ^i X_parent(i) at the tree configuration q (all of it): by the body's coordinate, or as a
-/// multi-dof joint's sub-body.
+/// multi-dof joint's sub-body; `multi_dof`: the model has multi-dof joints (model.has_multi_dof_joints(),
+/// taken once per call so that the loops of 1-dof models test a register).
 template <typename S>
-inline TransformTpl<S> joint_transform(const Model& model, const DataTpl<S>& data, int i, const S* q) {
-  if (model.configuration[i] != JointConfiguration::Scalar) return sub_body_transform(model, data, i, q);
-  return joint_transform(model, i, q[data.idx_q[i]]);
+ROBODYN_KERNEL void joint_transform(const Model& model, const DataTpl<S>& data, int i, const S* q, bool multi_dof,
+                            TransformTpl<S>& X) {
+  if (multi_dof && model.configuration[i] != JointConfiguration::Scalar)
+    sub_body_transform(model, data, i, q, X);
+  else
+    X = joint_transform(model, i, q[data.idx_q[i]]);
+}
+
+/// data.X_up[i] = ^i X_parent(i) at the tree configuration q (joint_transform).
+template <typename S>
+ROBODYN_KERNEL const TransformTpl<S>& place_joint(const Model& model, DataTpl<S>& data, int i, const S* q, bool multi_dof) {
+  if (multi_dof && model.configuration[i] != JointConfiguration::Scalar) {
+    sub_body_transform(model, data, i, q, data.X_up[i]);
+    return data.X_up[i];
+  }
+  return data.X_up[i] = joint_transform(model, i, q[data.idx_q[i]]);
 }
 
 /// ^i X_parent(i) at the tree configuration q, a revolute joint's from the sine and cosine that
 /// joint_sin_cos left in data.sin_q and data.cos_q.
 template <typename S>
-inline TransformTpl<S> joint_transform_at(const Model& model, const DataTpl<S>& data, int i, const S* q) {
-  if (model.configuration[i] != JointConfiguration::Scalar) return sub_body_transform(model, data, i, q);
+ROBODYN_KERNEL void joint_transform_at(const Model& model, const DataTpl<S>& data, int i, const S* q, bool multi_dof,
+                               TransformTpl<S>& X) {
+  if (multi_dof && model.configuration[i] != JointConfiguration::Scalar) {
+    sub_body_transform(model, data, i, q, X);
+    return;
+  }
   const int iq = data.idx_q[i];
-  return model.joint_type[i] == JointType::Prismatic ? slid_along_z(model.X_tree[i], q[iq])
-                                                      : turned_about_z(model.X_tree[i], data.cos_q[iq], data.sin_q[iq]);
+  X = model.joint_type[i] == JointType::Prismatic ? slid_along_z(model.X_tree[i], q[iq])
+                                                   : turned_about_z(model.X_tree[i], data.cos_q[iq], data.sin_q[iq]);
 }
 
 /// The velocity-product term a multi-dof joint adds at its last body `last` beyond that of its
@@ -173,11 +193,11 @@ inline void place_in_base(const Model& model, DataTpl<S>& data, int i, const Tra
   }
 }
 
-/// Places body i at the tree configuration q (its parent placed before it): X_up[i] and the body's
+/// Places body i at the tree configuration q (its parent placed before it; multi_dof as in joint_transform): X_up[i] and the body's
 /// axes oR[i] and origin op[i] in base coordinates.
 template <typename S>
-inline void place_body(const Model& model, DataTpl<S>& data, int i, const S* q) {
-  place_in_base(model, data, i, data.X_up[i] = joint_transform(model, data, i, q));
+ROBODYN_KERNEL void place_body(const Model& model, DataTpl<S>& data, int i, const S* q, bool multi_dof) {
+  place_in_base(model, data, i, place_joint(model, data, i, q, multi_dof));
 }
 
 /// Joint i's motion subspace S_i in base coordinates (body i placed): [z; op x z] for a

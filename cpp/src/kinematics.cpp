@@ -10,7 +10,8 @@ namespace {
 // every body's internal frame in the base at the tree's q, from the base outwards
 template <typename S>
 ROBODYN_KERNEL void place_bodies(const Model& model, DataTpl<S>& data, const S* q) {
-  for (int i = 0; i < model.nbodies(); ++i) detail::place_body(model, data, i, q);
+  const bool multi_dof = model.has_multi_dof_joints();
+  for (int i = 0; i < model.nbodies(); ++i) detail::place_body(model, data, i, q, multi_dof);
 }
 
 // the origin of `frame` in the base, its body placed: op + oR (U.p + U.R p_frame), U the body's user frame

@@ -17,7 +17,7 @@ void tree_kinetic_gradient(const Model& model, Data& data, const detail::TreeSta
   // forward pass: velocities and momenta h_i = I_i v_i, in body coordinates
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    const Transform& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
+    const Transform& X = detail::place_joint(model, data, i, s.q, false);
     Vector6d& v = data.v[i];
     v = p < 0 ? Vector6d::Zero() : X.apply(data.v[p]);
     v[detail::axis_index(model.joint_type[i])] += s.qd[i];

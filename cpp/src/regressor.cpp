@@ -74,7 +74,7 @@ void tree_regressor(const Model& model, DataTpl<S>& data, const detail::TreeStat
     // forward pass: v_i and a_i as in RNEA, and the body frames in the base
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]), iv = data.idx_v[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, s.q);
+    const TransformTpl<S>& X = detail::place_joint(model, data, i, s.q, multi_dof);
     data.v[i] = p < 0 ? Vector6<S>::Zero() : X.apply(data.v[p]);
     data.a[i] = X.apply(p < 0 ? a0 : data.a[p]);
     Vector6<S> vJ = Vector6<S>::Zero();

@@ -30,19 +30,20 @@ ROBODYN_OUT_OF_LINE void subtract_external_forces(const Model& model, DataTpl<S>
 // placed at s.q from its sine and cosine (detail::joint_sin_cos). A null qd or qdd stands for
 // zero; `with_gravity` gives the base the acceleration -g; the wrenches `fext` (null: none) act
 // on the bodies (docs/math.md, "External forces").
-template <typename S>
+template <bool MultiDof, typename S>
 inline void newton_euler(const Model& model, DataTpl<S>& data, const detail::TreeStateTpl<S>& s, bool with_gravity,
                          const ExternalForces* fext, VectorX<S>& tau) {
   const Vector6<S> a0 = with_gravity ? detail::base_acceleration<S>(model) : Vector6<S>::Zero();
   const S* qd = s.qd;
   const S* qdd = s.qdd;
-  const bool multi_dof = qd && model.has_multi_dof_joints();
+  constexpr bool multi_dof = MultiDof;
   // forward pass: velocities, accelerations, body forces
   for (int i = 0; i < model.nbodies(); ++i) {
     const int p = model.parent[i];
     const int k = detail::axis_index(model.joint_type[i]);
     const int iv = data.idx_v[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform_at(model, data, i, s.q);
+    TransformTpl<S>& X = data.X_up[i];
+    detail::joint_transform_at(model, data, i, s.q, multi_dof, X);
     Vector6<S>& v = data.v[i];
     Vector6<S>& a = data.a[i];
     if (p < 0) {
@@ -56,7 +57,7 @@ inline void newton_euler(const Model& model, DataTpl<S>& data, const detail::Tre
       a += detail::cross_joint(v, k, qd[iv]);  // v_parent x vJ, since vJ x vJ = 0
       v[k] += qd[iv];
     }
-    if (multi_dof && detail::ends_multi_dof(model, i)) a += detail::multi_dof_bias(model, i, qd, qd);
+    if (qd && multi_dof && detail::ends_multi_dof(model, i)) a += detail::multi_dof_bias(model, i, qd, qd);
     if (qdd) a[k] += qdd[iv];
     const Inertia& I = model.I[i];
     data.f[i] = I * a;
@@ -74,13 +75,14 @@ inline void newton_euler(const Model& model, DataTpl<S>& data, const detail::Tre
 // The tree's gravity torques into `g`: Newton-Euler with v = 0 and qdd = 0, where every body
 // accelerates at a_i = [0; -g] (in its own axes), so the force that joint i carries is the
 // gravity wrench of its subtree, [h x a_i; m a_i], from the subtree's mass m and first moment h.
-template <typename S>
+template <bool MultiDof, typename S>
 void tree_gravity(const Model& model, DataTpl<S>& data, const S* q, VectorX<S>& g) {
   const int n = model.nbodies();
+  constexpr bool multi_dof = MultiDof;
   // forward pass: the base's -g in each body's axes; each subtree starts with its own body
   for (int i = 0; i < n; ++i) {
     const int p = model.parent[i];
-    const TransformTpl<S>& X = data.X_up[i] = detail::joint_transform(model, data, i, q);
+    const TransformTpl<S>& X = detail::place_joint(model, data, i, q, multi_dof);
     data.a[i].template head<3>().setZero();
     const Vector3<S> a_p = p < 0 ? Vector3<S>(-model.gravity) : Vector3<S>(data.a[p].template tail<3>());
     data.a[i].template tail<3>() = X.E * a_p;
@@ -106,10 +108,13 @@ void forces_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q
                          const double* qdd, bool with_gravity, const ExternalForces* fext, VectorXd& out) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
   if (!model.has_coordinate_map()) {
-    newton_euler(model, data, s, with_gravity, fext, out);
+    if (model.has_multi_dof_joints())
+      newton_euler<true>(model, data, s, with_gravity, fext, out);
+    else
+      newton_euler<false>(model, data, s, with_gravity, fext, out);
     return;
   }
-  newton_euler(model, data, s, with_gravity, fext, data.tau_tree);
+  newton_euler<false>(model, data, s, with_gravity, fext, data.tau_tree);  // a coordinate map: 1-dof joints
   detail::forces_from_tree(model, data.tau_tree, out);
 }
 
@@ -149,10 +154,13 @@ const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVector
   detail::check_configuration(model, q);
   const detail::TreeState s = detail::to_tree(model, data, q, nullptr, nullptr);
   if (!model.has_coordinate_map()) {
-    tree_gravity(model, data, s.q, data.g);
+    if (model.has_multi_dof_joints())
+      tree_gravity<true>(model, data, s.q, data.g);
+    else
+      tree_gravity<false>(model, data, s.q, data.g);
     return data.g;
   }
-  tree_gravity(model, data, s.q, data.tau_tree);
+  tree_gravity<false>(model, data, s.q, data.tau_tree);  // a coordinate map: 1-dof joints
   detail::forces_from_tree(model, data.tau_tree, data.g);
   return data.g;
 }

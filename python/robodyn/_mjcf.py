@@ -60,7 +60,7 @@ def load(robot_type: Callable[..., Any], path_or_xml: str | os.PathLike, gravity
         robot.add_frame(names.site[s], names.body[m.site_bodyid[s]], _pose(mujoco, m.site_pos[s], m.site_quat[s]))
     _set_motors(mujoco, m, robot, names, actuation, notes)
     if friction:
-        _set_friction(mujoco, m, robot, actuation)
+        _set_friction(mujoco, m, robot, names, actuation, notes)
     notes += _unmodelled(mujoco, m, names)
     _report(notes, strict)
     return robot
@@ -382,12 +382,18 @@ def _set_motors(mujoco: Any, m: Any, robot: Any, names: _Names, actuation: _Actu
         raise ValueError(f"joints {motors}: robodyn refuses their motors: {error}") from None
 
 
-def _set_friction(mujoco: Any, m: Any, robot: Any, actuation: _Actuation) -> None:
-    """Viscous friction from damping, Coulomb friction from frictionloss (where not disabled)."""
+def _set_friction(mujoco: Any, m: Any, robot: Any, names: _Names, actuation: _Actuation, notes: list) -> None:
+    """Viscous friction from damping, Coulomb friction from frictionloss (where not disabled); the
+    frictionloss of ball and free joints, which robodyn's friction does not take, is noted."""
     flags, bit = m.opt.disableflags, mujoco.mjtDisableBit
     viscous = np.zeros(m.nv) if flags & bit.mjDSBL_DAMPER else m.dof_damping + actuation.damping
     dry = flags & (bit.mjDSBL_FRICTIONLOSS | bit.mjDSBL_CONSTRAINT)
     coulomb = np.zeros(m.nv) if dry else m.dof_frictionloss.copy()
+    multi_dof = np.isin(m.jnt_type[m.dof_jntid], [mujoco.mjtJoint.mjJNT_FREE, mujoco.mjtJoint.mjJNT_BALL])
+    for j in np.unique(m.dof_jntid[multi_dof & (coulomb != 0.0)]):
+        notes.append(f"joint '{names.joint[j]}': the frictionloss of a ball or free joint is ignored: robodyn's "
+                     f"Coulomb friction acts on revolute and prismatic joints")
+    coulomb[multi_dof] = 0.0
     for j in np.flatnonzero(~((viscous >= 0.0) & (coulomb >= 0.0) & np.isfinite(viscous + coulomb))):
         raise ValueError(f"joint '{robot.joint_names[j]}': damping {viscous[j]} and frictionloss {coulomb[j]} must be "
                          f"finite and non-negative")

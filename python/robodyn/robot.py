@@ -891,12 +891,12 @@ class Robot(System):
         """The friction `levels` ({name: value}) and `kinds` with zeros and "static" on the
         coordinates of multi-dof joints, where a scalar level does not reach; ValueError for a
         level or a LuGre kind given there (friction acts on revolute and prismatic joints only),
-        but for the viscous damping of a spherical or planar joint's coordinates (MuJoCo's damping
-        of a ball joint: the same on its three axes is a torque -F_V omega)."""
+        but for the viscous damping of their coordinates (MuJoCo's damping of a ball or free joint:
+        the same on its three rotation axes is a torque -F_V omega, on its translations -F_V v)."""
         multi = _multi_dof.coordinates(self._model)
         if not multi:
             return tuple(levels.values()), kinds
-        damped = _multi_dof.coordinates(self._model, kinds=("spherical", "planar"))
+        damped = multi
         out = []
         for name, value in levels.items():
             x = None if value is None else per_joint(value, name, self.dof)
@@ -932,8 +932,7 @@ class Robot(System):
             g(v) = F_C + (F_S - F_C) exp(-(v / v_s)^2), tau_f = sigma0 z + sigma1 dz/dt + F_V v
             (viscous is sigma2); needs sigma0 > 0 and one Coulomb level (sigma1 default 0).
         `model` may also name a kind per joint. The coordinates of free-flyer, spherical and
-        planar joints have no friction but for a spherical or planar joint's viscous damping
-        (given per coordinate): a scalar leaves them out, another (N,) entry there must be 0.
+        planar joints have no friction but viscous damping (given per coordinate): a scalar leaves them out, another (N,) entry there must be 0.
         inverse_dynamics, forward_dynamics and
         friction_torque use the LuGre joints' steady state g(v) sgn(v) + F_V v; lugre_friction
         and lugre_state_derivative give the dynamic model for simulation.

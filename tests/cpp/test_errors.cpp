@@ -137,7 +137,7 @@ void wrong_sizes() {
   Data data(model);
   const VectorXd x = VectorXd::Zero(3), bad = VectorXd::Zero(4), none;
   using std::invalid_argument;
-  CHECK_THROWS(forward_kinematics(model, data, bad), invalid_argument, "q has size 4, expected 3");
+  CHECK_THROWS(forward_kinematics(model, data, bad), invalid_argument, "q has size 4, expected nq = 3");
   CHECK_THROWS(jacobian(model, data, bad), invalid_argument, "q");
   CHECK_THROWS(jacobian(model, data, x, -1), invalid_argument, "frame");
   CHECK_THROWS(jacobian(model, data, x, static_cast<int>(model.frames.size())), invalid_argument, "frame");

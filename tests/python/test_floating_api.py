@@ -489,8 +489,10 @@ def test_motors_and_friction_act_on_the_one_dof_joints():
     expected = np.zeros(robot.nv)
     expected[[robot.joint_names.index(j) for j in one_dof]] = 0.5
     close(robot.friction_torque(v), expected)
-    with pytest.raises(ValueError, match=r"viscous\[0\].*multi-dof joint 'b0_joint'"):
-        robot.set_friction(viscous=np.full(robot.nv, 0.5))
+    with pytest.raises(ValueError, match=r"coulomb\[0\].*multi-dof joint 'b0_joint'"):
+        robot.set_friction(coulomb=np.full(robot.nv, 0.5))
+    robot.set_friction(viscous=np.full(robot.nv, 0.5))  # damping, MuJoCo's of ball and free joints
+    close(robot.friction_torque(v), np.full(robot.nv, 0.5))
     with pytest.raises(ValueError, match="belongs to the free-flyer 'b0_joint', which has no motor"):
         robot.set_motors(1e-3, 10.0, joints=[robot.joint_names[0]])
 

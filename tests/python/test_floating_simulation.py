@@ -237,9 +237,11 @@ def test_refusals():
     with pytest.raises(ValueError, match="quaternion"):
         rd.simulate(robot, bad, 0.1, 1e-3)
     lugre = floating_robot()
-    lugre.set_friction(viscous=0.1, coulomb=0.2, model="lugre", sigma0=1e3, sigma1=10.0)
-    with pytest.raises(ValueError, match="LuGre friction on the coordinate 'b0_joint_tx' of the multi-dof joint 'b0_joint'"):
-        rd.simulate(lugre, random_state(lugre), 0.1, 1e-3)
+    with pytest.raises(ValueError, match="'lugre' on coordinate 'b0_joint_tx' of the multi-dof joint 'b0_joint'"):
+        lugre.set_friction(viscous=0.1, coulomb=0.2, model=["lugre"] * lugre.nv, sigma0=1e3, sigma1=10.0)
+    lugre.set_friction(viscous=0.1, coulomb=0.2, model="lugre", sigma0=1e3, sigma1=10.0)  # the 1-dof joints
+    assert np.all(lugre.friction_torque(np.ones(lugre.nv))[:6] == 0.0)
+    assert rd.simulate(lugre, random_state(lugre), 0.01, 1e-3).q.shape[1] == lugre.nq
 
 
 def test_fixed_base_unchanged():

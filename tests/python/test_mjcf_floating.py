@@ -181,9 +181,10 @@ def compiled(source) -> mujoco.MjModel:
 
 
 def without_ignored_armature(m: mujoco.MjModel) -> mujoco.MjModel:
-    """MuJoCo's model without the armature and damping robodyn ignores with a warning: that of free
-    joints and of actuators on ball and free joints."""
+    """MuJoCo's model without the armature, damping and frictionloss robodyn ignores with a warning:
+    the armature of free joints, the frictionloss of ball and free joints, and actuators on them."""
     m.dof_armature[m.jnt_type[m.dof_jntid] == FREE] = 0.0
+    m.dof_frictionloss[np.isin(m.jnt_type[m.dof_jntid], [FREE, BALL])] = 0.0
     on_joint = m.actuator_trntype == int(mujoco.mjtTrn.mjTRN_JOINT)
     multi_dof = on_joint & np.isin(m.jnt_type[np.where(on_joint, m.actuator_trnid[:, 0], 0)], [int(FREE), int(BALL)])
     m.actuator_armature[multi_dof] = 0.0

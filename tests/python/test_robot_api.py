@@ -339,20 +339,12 @@ LINK = ('<link name="{}"><inertial><mass value="1"/>'
         '<inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>')
 
 
-def one_joint_urdf(kind):
-    return (f'<robot name="r">{LINK.format("base")}{LINK.format("arm")}<joint name="j1" type="{kind}">'
-            '<parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>'
-            '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
-
-
 @pytest.mark.parametrize(
     "source, message",
     [
         ("<robot name='r'><link name='a'></robot>", r"malformed URDF"),
         ("<robot name='r'><link name='a'/><joint name='j' type='revolute'><parent link='a'/></joint></robot>",
          r"malformed URDF"),
-        (one_joint_urdf("floating"), r"joint 'j1' is floating"),
-        (one_joint_urdf("planar"), r"joint 'j1' is planar"),
         (os.path.join("no", "such", "robot.urdf"), r"cannot read URDF file"),
     ],
 )
