@@ -111,13 +111,14 @@ void tree_derivatives(const Model& model, DataTpl<S>& data, const detail::TreeSt
     }
     dq(iv, iv) = IS.dot(data.da_dq[i]) + BS.dot(data.dv_dq[i]);
     if (dqd) (*dqd)(iv, iv) = IS.dot(velocity_column(i)) + BS.dot(S_i);
-    // the sub-bodies j >= first of i's joint: S_j turns with S_i
+    // the sub-bodies j >= first of i's joint: S_j turns with S_i, their rows lack S_i x* F_i
     const int first = multi_dof ? detail::joint_first_body(model, i) : i;
-    const Vector6<S> turned = first < i ? Vector6<S>(dF - cross_force(S_i, data.f[i])) : dF;
+    Vector6<S> turned;
+    if (multi_dof && first < i) turned = dF - cross_force(S_i, data.f[i]);
     for (int j = p; j >= 0; j = model.parent[j]) {
       const int jv = data.idx_v[j];
       dq(iv, jv) = IS.dot(data.da_dq[j]) + BS.dot(data.dv_dq[j]);
-      dq(jv, iv) = data.s0[j].dot(j >= first ? turned : dF);
+      dq(jv, iv) = data.s0[j].dot(multi_dof && j >= first ? turned : dF);
       if (!dqd) continue;
       (*dqd)(iv, jv) = IS.dot(velocity_column(j)) + BS.dot(data.s0[j]);
       (*dqd)(jv, iv) = data.s0[j].dot(dFd);
