@@ -14,12 +14,12 @@ namespace {
 const char* kUsage =
     "usage: robodyn_bench [--json] [--reps N] [--pool N] [--seed S] [--calls N] [--only ALGORITHM]\n"
     "                     [--chains N1,N2,...] [--panda PANDA.urdf]\n"
-    "                     [[--root LINK] [--tip LINK] [--lock J1,J2] [--frame F] NAME=PATH.urdf]...\n"
+    "                     [[--root LINK] [--tip LINK] [--lock J1,J2] [--frame F] [--floating] NAME=PATH.urdf]...\n"
     "Prints the median ns/call of rnea, gravity_torque, nonlinear_effects, crba, aba, forward_dynamics\n"
     "(CRBA + Cholesky), jacobian, kinetic_energy, coriolis_matrix, centroidal_momentum_matrix, rk4_step,\n"
     "rnea_derivatives and forward_dynamics_derivatives\n"
-    "for each robot. Robot options apply to the next\n"
-    "NAME=PATH only; --panda P is short for --lock panda_finger_joint1,panda_finger_joint2 panda=P.\n"
+    "for each robot (rk4_step on fixed bases only). Robot options apply to the next\n"
+    "NAME=PATH only (--floating: a free-flyer at the root); --panda P is short for --lock panda_finger_joint1,panda_finger_joint2 panda=P.\n"
     "Without robots, runs random chains of --chains joints (default 2,7,15,30,60).\n"
     "--only runs one algorithm; --calls N runs each algorithm N times untimed (for instruction counts).\n";
 
@@ -71,7 +71,10 @@ std::vector<bench::Result> run(const std::string& robot, const robodyn::Model& m
                                const bench::Options& o) {
   using Eigen::VectorXd;
   const int n = model.dof();
-  const bench::Pool p = bench::make_pool(n, o.pool, o.seed);
+  bench::Pool p = bench::make_pool(n, o.pool, o.seed);
+  const bool floating = model.nq() != n;
+  if (floating)
+    for (VectorXd& q : p.q) q = bench::floating_configuration(q);
   robodyn::Data data(model);
   std::vector<bench::Result> out;
   auto measure = [&](const std::string& algorithm, auto&& call) {
@@ -91,14 +94,16 @@ std::vector<bench::Result> run(const std::string& robot, const robodyn::Model& m
           [&](int k) -> decltype(auto) { return robodyn::coriolis_matrix(model, data, p.q[k], p.qd[k]); });
   measure("centroidal_momentum_matrix",
           [&](int k) -> decltype(auto) { return robodyn::centroidal_momentum_matrix(model, data, p.q[k]); });
-  // one RK4 step of x = [q, qd] under a held torque, dt = 1 ms
-  robodyn::Rk4 rk4(model);
-  Eigen::VectorXd x(2 * n);
-  measure("rk4_step", [&](int k) -> decltype(auto) {
-    x << p.q[k], p.qd[k];
-    rk4.step(data, x, p.tau[k], 1e-3);
-    return (x);
-  });
+  if (!floating) {  // on a floating base q integrates on the manifold, which Pinocchio's step does not
+    // one RK4 step of x = [q, qd] under a held torque, dt = 1 ms
+    robodyn::Rk4 rk4(model);
+    Eigen::VectorXd x(2 * n);
+    measure("rk4_step", [&](int k) -> decltype(auto) {
+      x << p.q[k], p.qd[k];
+      rk4.step(data, x, p.tau[k], 1e-3);
+      return (x);
+    });
+  }
   // dtau/dq, dtau/dqd; dqdd/dq, dqdd/dqd (and M^-1, not fingerprinted: Pinocchio fills its upper triangle)
   measure("rnea_derivatives", [&](int k) {
     const auto d = robodyn::rnea_derivatives(model, data, p.q[k], p.qd[k], p.qdd[k]);
@@ -117,6 +122,7 @@ robodyn::Model load(const bench::RobotSpec& spec) {
   options.tip = spec.tip;
   options.locked_joints = spec.locked;
   options.friction = false;  // the rigid-body terms alone, as Pinocchio computes them
+  options.floating_base = spec.floating;
   return robodyn::urdf::load(spec.path, options);
 }
 

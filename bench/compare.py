@@ -34,6 +34,10 @@ ALGORITHMS = ["rnea", "gravity_torque", "nonlinear_effects", "crba", "aba", "for
               "kinetic_energy", "coriolis_matrix", "centroidal_momentum_matrix", "rk4_step", "rnea_derivatives",
               "forward_dynamics_derivatives"]
 PANDA_LOCKED = ["panda_finger_joint1", "panda_finger_joint2"]
+# issue 21: floating-base robots (a free-flyer at the root in both libraries) and their targets
+FLOATING = {"talos_reduced": ("talos_data", "robots", "talos_reduced.urdf"),
+            "go2": ("go2_description", "urdf", "go2.urdf")}
+FLOATING_TARGETS = {"rnea": 0.7, "crba": 0.7, "aba": 0.7}
 CHAINS = [2, 7, 15, 30, 60, 90, 120]
 SCALING_ALGORITHMS = ("rnea", "aba", "crba")
 # foundation target: these algorithms on these robots within TARGET_RATIO of Pinocchio
@@ -148,6 +152,7 @@ def robot_files(prefix, build_dir, seed):
     robots = prefix / "share" / "example-robot-data" / "robots"
     files = {"panda": robots / "panda_description" / "urdf" / "panda.urdf",
              "ur5": robots / "ur_description" / "urdf" / "ur5_robot.urdf"}
+    files |= {name: robots.joinpath(*parts) for name, parts in FLOATING.items()}
     for path in files.values():
         if not path.is_file():
             sys.exit(f"compare.py: {path} is missing: pip install example-robot-data")
@@ -167,8 +172,10 @@ def robot_arguments(files):
     args = []
     for name, path in files.items():
         locked = PANDA_LOCKED if name == "panda" else []
-        frame = robodyn.Robot.from_urdf(path, locked_joints=locked, friction=False).end_effector
-        args += (["--lock", ",".join(locked)] if locked else []) + ["--frame", frame, f"{name}={path}"]
+        floating = name in FLOATING
+        frame = robodyn.Robot.from_urdf(path, locked_joints=locked, friction=False, floating_base=floating).end_effector
+        args += (["--lock", ",".join(locked)] if locked else []) + (["--floating"] if floating else [])
+        args += ["--frame", frame, f"{name}={path}"]
     return args
 
 
@@ -216,6 +223,12 @@ def print_speed_targets(rows):
                     key=lambda r: r["ratio"])
         verdict = "met" if worst["ratio"] <= target else "missed"
         print(f"  {algorithm:<20} {worst['ratio']:5.2f} on {worst['robot']:<6} (target <= {target}: {verdict})")
+    print(f"floating-base targets on {' and '.join(FLOATING)} (worst ratio):")
+    for algorithm, target in FLOATING_TARGETS.items():
+        worst = max((r for r in rows if r["robot"] in FLOATING and r["algorithm"] == algorithm),
+                    key=lambda r: r["ratio"])
+        verdict = "met" if worst["ratio"] <= target else "missed"
+        print(f"  {algorithm:<20} {worst['ratio']:5.2f} on {worst['robot']:<13} (target <= {target}: {verdict})")
 
 
 def print_markdown(rows):

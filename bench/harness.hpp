@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace bench {
 
@@ -27,6 +28,7 @@ struct RobotSpec {
   std::string name, path;
   std::string root, tip, frame;      // empty: the URDF root, the whole tree, the last moving link
   std::vector<std::string> locked;   // joints welded at q = 0
+  bool floating = false;             // a free-flyer moves the root link (nq = nv + 1)
 };
 
 struct Options {
@@ -87,6 +89,7 @@ inline Options parse(int argc, char** argv, const char* usage) {
     else if (arg == "--tip") next.tip = value();
     else if (arg == "--frame") next.frame = value();
     else if (arg == "--lock") next.locked = split(value(), ',');
+    else if (arg == "--floating") next.floating = true;
     else if (arg == "--panda") {
       next.name = "panda";
       next.path = value();
@@ -144,6 +147,18 @@ inline Pool make_pool(int n, int size, std::uint64_t seed) {
     p.tau.push_back(draw(10.0));
   }
   return p;
+}
+
+/// The configuration of a floating robot (a free-flyer first, then 1-dof joints) from a pool
+/// entry of nv numbers t: the base at the position t[0:3] turned by the rotation vector t[3:6]
+/// (quaternion x, y, z, w), the joints at t[6:]. Both libraries read the same configurations.
+inline Eigen::VectorXd floating_configuration(const Eigen::VectorXd& t) {
+  const Eigen::Vector3d w = t.segment<3>(3);
+  const double angle = w.norm();
+  const Eigen::Quaterniond r(Eigen::AngleAxisd(angle, angle > 0.0 ? Eigen::Vector3d(w / angle) : Eigen::Vector3d::UnitZ()));
+  Eigen::VectorXd q(t.size() + 1);
+  q << t.head<3>(), r.x(), r.y(), r.z(), r.w(), t.tail(t.size() - 6);
+  return q;
 }
 
 /// Makes the compiler assume `value` is read, so the call producing it cannot be dropped.

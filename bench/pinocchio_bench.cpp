@@ -26,7 +26,7 @@ namespace {
 
 const char* kUsage =
     "usage: pinocchio_bench [--json] [--reps N] [--pool N] [--seed S] [--calls N] [--only ALGORITHM]\n"
-    "                       [--panda PANDA.urdf] [[--lock J1,J2] [--frame F] NAME=PATH.urdf]...\n"
+    "                       [--panda PANDA.urdf] [[--lock J1,J2] [--frame F] [--floating] NAME=PATH.urdf]...\n"
     "The robodyn_bench measurement through Pinocchio (see robodyn_bench --help).\n";
 
 using Eigen::VectorXd;
@@ -53,7 +53,10 @@ Model load(const bench::RobotSpec& spec) {
   if (!spec.root.empty() || !spec.tip.empty())
     throw std::invalid_argument("--root and --tip are robodyn_bench's; give the chain as its own URDF");
   Model full;
-  pinocchio::urdf::buildModel(spec.path, full);
+  if (spec.floating)
+    pinocchio::urdf::buildModel(spec.path, pinocchio::JointModelFreeFlyer(), full);
+  else
+    pinocchio::urdf::buildModel(spec.path, full);
   std::vector<pinocchio::JointIndex> locked;
   for (const std::string& name : spec.locked) locked.push_back(joint_id(full, name));
   if (locked.empty()) return full;
@@ -64,8 +67,9 @@ std::vector<bench::Result> run(const std::string& robot, const Model& model, pin
                                const bench::Options& o) {
   const int n = model.nv;
   bench::Pool p = bench::make_pool(n, o.pool, o.seed);
-  // pool angles to configurations (the identity unless a joint has nq != nv)
-  for (VectorXd& q : p.q) q = pinocchio::integrate(model, pinocchio::neutral(model), q);
+  // pool entries to configurations, as robodyn_bench makes them
+  const bool floating = model.nq != n;
+  for (VectorXd& q : p.q) q = floating ? bench::floating_configuration(q) : q;
   Data data(model);
   pinocchio::Data::Matrix6x J = pinocchio::Data::Matrix6x::Zero(6, n);
   VectorXd qdd(n);
@@ -108,27 +112,29 @@ std::vector<bench::Result> run(const std::string& robot, const Model& model, pin
   // A_G (6 x nv), rows [linear; angular] about the centre of mass, as robodyn's
   measure("centroidal_momentum_matrix",
           [&](int k) -> decltype(auto) { return pinocchio::computeCentroidalMap(model, data, Ref(p.q[k])); });
-  // one RK4 step of x = [q, qd] under a held torque, dt = 1 ms: four aba calls and the vector
-  // arithmetic of robodyn's Rk4 (q integrates as a vector: nq = nv on the benchmark robots)
-  VectorXd x(2 * n), x_stage(2 * n), k1(2 * n), k2(2 * n), k3(2 * n), k4(2 * n);
-  measure("rk4_step", [&](int k) -> decltype(auto) {
-    const double dt = 1e-3;
-    const auto f = [&](const VectorXd& xs, VectorXd& xdot) {
-      xdot.head(n) = xs.tail(n);
-      xdot.tail(n) = pinocchio::aba(model, data, Ref(xs.head(n)), Ref(xs.tail(n)), Ref(p.tau[k]),
-                                    pinocchio::Convention::WORLD);
-    };
-    x << p.q[k], p.qd[k];
-    f(x, k1);
-    x_stage = x + 0.5 * dt * k1;
-    f(x_stage, k2);
-    x_stage = x + 0.5 * dt * k2;
-    f(x_stage, k3);
-    x_stage = x + dt * k3;
-    f(x_stage, k4);
-    x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    return (x);
-  });
+  if (!floating) {
+    // one RK4 step of x = [q, qd] under a held torque, dt = 1 ms: four aba calls and the vector
+    // arithmetic of robodyn's Rk4 (q integrates as a vector: nq = nv on the benchmark robots)
+    VectorXd x(2 * n), x_stage(2 * n), k1(2 * n), k2(2 * n), k3(2 * n), k4(2 * n);
+    measure("rk4_step", [&](int k) -> decltype(auto) {
+      const double dt = 1e-3;
+      const auto f = [&](const VectorXd& xs, VectorXd& xdot) {
+        xdot.head(n) = xs.tail(n);
+        xdot.tail(n) = pinocchio::aba(model, data, Ref(xs.head(n)), Ref(xs.tail(n)), Ref(p.tau[k]),
+                                      pinocchio::Convention::WORLD);
+      };
+      x << p.q[k], p.qd[k];
+      f(x, k1);
+      x_stage = x + 0.5 * dt * k1;
+      f(x_stage, k2);
+      x_stage = x + 0.5 * dt * k2;
+      f(x_stage, k3);
+      x_stage = x + dt * k3;
+      f(x_stage, k4);
+      x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      return (x);
+    });
+  }
   // dtau/dq, dtau/dv (it also fills tau and the upper triangle of M); ddq/dq, ddq/dv (and M^-1)
   measure("rnea_derivatives", [&](int k) {
     pinocchio::computeRNEADerivatives(model, data, Ref(p.q[k]), Ref(p.qd[k]), Ref(p.qdd[k]));
