@@ -71,8 +71,6 @@ void for_each_joint(const Model& model, MultiDof&& f, OneDof&& g) {
   }
 }
 
-void check_velocity(const Model& model, const ConstVectorRef& v, const char* name) { detail::check_size(model, v, name); }
-
 }  // namespace
 
 void neutral(const Model& model, VectorRef q) {
@@ -92,7 +90,7 @@ void neutral(const Model& model, VectorRef q) {
 
 void integrate(const Model& model, const ConstVectorRef& q, const ConstVectorRef& v, VectorRef out) {
   detail::check_configuration(model, q);
-  check_velocity(model, v, "v");
+  detail::check_size(model, v, "v");
   detail::check_size("out", out.size(), model.nq());
   if (!model.has_multi_dof_joints()) {
     out = q + v;
@@ -160,8 +158,8 @@ void normalize(const Model& model, VectorRef q) {
 }
 
 void dexp_inverse(const Model& model, const ConstVectorRef& theta, const ConstVectorRef& xi, VectorRef out) {
-  check_velocity(model, theta, "theta");
-  check_velocity(model, xi, "xi");
+  detail::check_size(model, theta, "theta");
+  detail::check_size(model, xi, "xi");
   detail::check_size("out", out.size(), model.nv());
   out = xi;
   for (int i : model.multi_dof_first) {
