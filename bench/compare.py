@@ -216,19 +216,16 @@ def target_rows(rows):
 
 
 def print_speed_targets(rows):
-    """Each SPEED_TARGETS call on TARGET_ROBOTS: its worst ratio against its target."""
-    print(f"\nspeed targets on {' and '.join(TARGET_ROBOTS)} (worst ratio):")
-    for algorithm, target in SPEED_TARGETS.items():
-        worst = max((r for r in rows if r["robot"] in TARGET_ROBOTS and r["algorithm"] == algorithm),
-                    key=lambda r: r["ratio"])
-        verdict = "met" if worst["ratio"] <= target else "missed"
-        print(f"  {algorithm:<20} {worst['ratio']:5.2f} on {worst['robot']:<6} (target <= {target}: {verdict})")
-    print(f"floating-base targets on {' and '.join(FLOATING)} (worst ratio):")
-    for algorithm, target in FLOATING_TARGETS.items():
-        worst = max((r for r in rows if r["robot"] in FLOATING and r["algorithm"] == algorithm),
-                    key=lambda r: r["ratio"])
-        verdict = "met" if worst["ratio"] <= target else "missed"
-        print(f"  {algorithm:<20} {worst['ratio']:5.2f} on {worst['robot']:<13} (target <= {target}: {verdict})")
+    """Each SPEED_TARGETS call on TARGET_ROBOTS and each FLOATING_TARGETS call on the FLOATING
+    robots: its worst ratio against its target."""
+    for what, robots, targets in (("speed targets", TARGET_ROBOTS, SPEED_TARGETS),
+                                  ("floating-base targets", tuple(FLOATING), FLOATING_TARGETS)):
+        print(f"\n{what} on {' and '.join(robots)} (worst ratio):")
+        for algorithm, target in targets.items():
+            worst = max((r for r in rows if r["robot"] in robots and r["algorithm"] == algorithm),
+                        key=lambda r: r["ratio"])
+            verdict = "met" if worst["ratio"] <= target else "missed"
+            print(f"  {algorithm:<20} {worst['ratio']:5.2f} on {worst['robot']:<13} (target <= {target}: {verdict})")
 
 
 def print_markdown(rows):

@@ -128,11 +128,8 @@ ROBODYN_KERNEL void joint_transform(const Model& model, const DataTpl<S>& data, 
 /// data.X_up[i] = ^i X_parent(i) at the tree configuration q (joint_transform).
 template <typename S>
 ROBODYN_KERNEL const TransformTpl<S>& place_joint(const Model& model, DataTpl<S>& data, int i, const S* q, bool multi_dof) {
-  if (multi_dof && model.configuration[i] != JointConfiguration::Scalar) {
-    sub_body_transform(model, data, i, q, data.X_up[i]);
-    return data.X_up[i];
-  }
-  return data.X_up[i] = joint_transform(model, i, q[data.idx_q[i]]);
+  joint_transform(model, data, i, q, multi_dof, data.X_up[i]);
+  return data.X_up[i];
 }
 
 /// ^i X_parent(i) at the tree configuration q, a revolute joint's from the sine and cosine that

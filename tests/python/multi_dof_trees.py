@@ -25,9 +25,10 @@ def _pin_joint(kind, axis):
             "planar": pin.JointModelPlanar}[kind]()
 
 
-def random_tree(seed, kinds):
+def random_tree(seed, kinds, rooted=False):
     """(robodyn.Robot, pin.Model) of a tree whose i-th body is moved by a joint of kinds[i], with
-    random placements, axes and physical inertias; gravity -9.81 z in both."""
+    random placements, axes and physical inertias; gravity -9.81 z in both. The base is among the
+    parents unless `rooted` (then every body hangs below b0)."""
     rng = np.random.default_rng(seed)
     robot, model = rd.Robot(), pin.Model()
     model.gravity = pin.Motion(np.array([0.0, 0.0, -9.81, 0.0, 0.0, 0.0]))
@@ -36,7 +37,7 @@ def random_tree(seed, kinds):
         path = [len(names) - 1]
         while parents[path[-1]] >= 0:
             path.append(parents[path[-1]])
-        k = path[int(rng.integers(0, len(path)))]
+        k = path[int(rng.integers(0, len(path) - (rooted and i > 0)))]
         R, p = _rotation(rng), rng.normal(size=3) * 0.3
         origin = np.eye(4)
         origin[:3, :3], origin[:3, 3] = R, p

@@ -15,6 +15,7 @@ import pytest
 
 import robodyn as rd
 from robodyn import analysis, cli, identification, optimal
+from multi_dof_trees import random_tree
 
 KINDS = ["floating", "revolute", "spherical", "prismatic", "planar", "revolute", "revolute"]
 SEEDS = [1, 2, 3]
@@ -22,42 +23,9 @@ TOL = 1e-10
 FD_TOL = 1e-6
 
 
-def _rotation(rng):
-    return pin.Quaternion(*rng.normal(size=4)).normalized().toRotationMatrix()
-
-
 def build(seed, kinds=KINDS, rooted=False):
-    """A robodyn Robot and the matching Pinocchio model: bodies b0, b1, ... on random parents in
-    depth-first order (Pinocchio's subtree algorithms need it), joint frame = body frame; the
-    base among the parents unless `rooted` (then every body hangs below b0)."""
-    rng = np.random.default_rng(seed)
-    robot = rd.Robot()
-    pm = pin.Model()
-    pm.gravity = pin.Motion(np.array([0, 0, -9.81, 0, 0, 0]))
-    names, joint_ids, up = ["base"], [0], [-1]
-    for i, kind in enumerate(kinds):
-        path = [len(names) - 1]
-        while up[path[-1]] >= 0:
-            path.append(up[path[-1]])
-        k = int(path[int(rng.integers(0, len(path) - (rooted and i > 0)))])
-        R, p = _rotation(rng), rng.normal(size=3) * 0.3
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = R, p
-        m, c = rng.uniform(0.5, 2), rng.normal(size=3) * 0.1
-        Rb, s = _rotation(rng), rng.uniform(0.05, 0.2, 3)
-        I = Rb @ np.diag([s[1] + s[2], s[0] + s[2], s[0] + s[1]]) @ Rb.T
-        axis = rng.normal(size=3)
-        axis /= np.linalg.norm(axis)
-        robot.add_body(f"b{i}", names[k], kind, axis=axis, origin=T, mass=m, com=c, inertia=I)
-        joint = {"revolute": pin.JointModelRevoluteUnaligned(axis), "prismatic": pin.JointModelPrismaticUnaligned(axis),
-                 "floating": pin.JointModelFreeFlyer(), "spherical": pin.JointModelSpherical(),
-                 "planar": pin.JointModelPlanar()}[kind]
-        jid = pm.addJoint(joint_ids[k], joint, pin.SE3(R, p), f"b{i}_joint")
-        pm.appendBodyToJoint(jid, pin.Inertia(m, c, I), pin.SE3.Identity())
-        names.append(f"b{i}")
-        joint_ids.append(jid)
-        up.append(k)
-    return robot, pm
+    """A robodyn Robot and the matching Pinocchio model (multi_dof_trees.random_tree)."""
+    return random_tree(seed, kinds, rooted)
 
 
 @pytest.fixture(scope="module", params=SEEDS)
