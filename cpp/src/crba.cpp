@@ -71,7 +71,7 @@ class Placement {
   Placement(const DataTpl<S>& data, int i) : data_(data), i_(i) {}
 
   // parent += X^T Y X: Y turned about z, then about x, then moved by r
-  void add_congruence(InertiaTpl<S>& parent, const InertiaTpl<S>& Y) const {
+  ROBODYN_KERNEL void add_congruence(InertiaTpl<S>& parent, const InertiaTpl<S>& Y) const {
     const detail::CrbaFrame& b = frame();
     if (!b.split) {
       parent.add_transformed(Y, data_.X_crba[i_]);
@@ -86,7 +86,7 @@ class Placement {
   }
 
   // X^T F: both halves to the parent's axes, then n += r x f
-  Vector6<S> apply_transpose(const Vector6<S>& F) const {
+  ROBODYN_KERNEL Vector6<S> apply_transpose(const Vector6<S>& F) const {
     const detail::CrbaFrame& b = frame();
     if (!b.split) return data_.X_crba[i_].apply_transpose(F);
     const Turn t = turn();
@@ -101,7 +101,7 @@ class Placement {
   S parent_component(const Vector6<S>& F) const { return component(F, frame().parent_axis); }
 
   // S_p^T X^T F for the parent's joint p, without the rest of X^T F
-  S transposed_component(const Vector6<S>& F) const {
+  ROBODYN_KERNEL S transposed_component(const Vector6<S>& F) const {
     const detail::CrbaFrame& b = frame();
     const int k = b.parent_axis;
     if (!b.split) return ::robodyn::transposed_component(data_.X_crba[i_], F, k);
@@ -123,32 +123,35 @@ class Placement {
   const int i_;
 };
 
-// A multi-dof joint's first sub-body placed at q, between CRBA's frames: its parent's is turned
-// about z by b.parent_turn, its own is not
+// ^last X_parent(first) at q between CRBA's frames, the placement of the multi-dof joint whose
+// first and last sub-bodies are `first` and `last` (neither turned; the parent turned about z by
+// parent_turn)
 template <typename S>
-TransformTpl<S> multi_dof_placement(const Model& model, const DataTpl<S>& data, int i, const S* q) {
-  const detail::CrbaFrame& b = data.crba_frame[i];
-  if (model.configuration[i] == JointConfiguration::Rigid)
-    return TransformTpl<S>{b.X_tree.E.template cast<S>(), b.X_tree.r.template cast<S>()};
-  const TransformTpl<S> X = detail::multi_dof_transform(model, i, q + data.idx_q[i]);
+TransformTpl<S> multi_dof_placement(const Model& model, const DataTpl<S>& data, int first, const S* q) {
+  const Eigen::Vector2d& t = data.crba_frame[first].parent_turn;
+  const TransformTpl<S> X = detail::multi_dof_joint_transform(model, first, q + data.idx_q[first]);
+  if (model.parent[first] < 0) return X;
   Matrix3d R_p;
-  R_p << b.parent_turn.x(), -b.parent_turn.y(), 0.0, b.parent_turn.y(), b.parent_turn.x(), 0.0, 0.0, 0.0, 1.0;
+  R_p << t.x(), -t.y(), 0.0, t.y(), t.x(), 0.0, 0.0, 0.0, 1.0;
   return TransformTpl<S>{X.E * R_p, R_p.transpose() * X.r};
 }
 
 // CRBA's frames at q from the joints' sines and cosines (data.sin_q, data.cos_q): the placement
-// of each general body, the turn by q_i + theta_i of each split one (by the angle sum)
+// of each general body, the turn by q_i + theta_i of each split one (by the angle sum), and a
+// multi-dof joint's placement at its last sub-body (CRBA passes over the others)
 template <bool MultiDof, typename S>
 void place_crba_frames(const Model& model, DataTpl<S>& data, const S* q) {
   constexpr bool multi_dof = MultiDof;
   for (int i = 0; i < model.nbodies(); ++i) {
     const detail::CrbaFrame& b = data.crba_frame[i];
     const int iq = data.idx_q[i];
-    data.Ic[i] = b.I;
     if (multi_dof && model.configuration[i] != JointConfiguration::Scalar) {
-      data.X_crba[i] = multi_dof_placement(model, data, i, q);
+      if (!detail::ends_multi_dof(model, i)) continue;
+      data.Ic[i] = b.I;
+      data.X_crba[i] = multi_dof_placement(model, data, model.joint_first[i], q);
       continue;
     }
+    data.Ic[i] = b.I;
     const S c = data.cos_q[iq], s = data.sin_q[iq];
     if (model.joint_type[i] == JointType::Prismatic) {
       data.X_crba[i] = detail::slid_along_z(b.X_tree, q[iq]);
@@ -161,32 +164,68 @@ void place_crba_frames(const Model& model, DataTpl<S>& data, const S* q) {
   }
 }
 
-// the tree's joint-space inertia matrix into M (tree_dof x tree_dof), RBDA Table 6.2, with CRBA's
-// frames placed at q
+// M_kv = M_vk = S_k^T F for the members k of the multi-dof joint whose last sub-body is `last`, F
+// in its frame, where S_k = e_(motion_axis)
 template <typename S>
+void multi_dof_rows(const Model& model, const DataTpl<S>& data, int last, int v, const Vector6<S>& F,
+                    MatrixX<S>& M) {
+  for (int k = model.joint_first[last]; k <= last; ++k) {
+    const int kv = data.idx_v[k];
+    M(kv, v) = M(v, kv) = F[data.crba_frame[k].motion_axis];
+  }
+}
+
+// the body CRBA hands body j's composite inertia and forces to: its parent, or for a multi-dof
+// joint's last sub-body the parent of the joint's first
+template <bool MultiDof>
+int crba_parent(const Model& model, int j) { return MultiDof ? detail::joint_parent(model, j) : model.parent[j]; }
+
+// F = Ic_i S, the momentum of body i's column v, carried down the path to the base: M_jv = S_j^T F
+// at each joint j on the way; the last step, into a root body j, computes S_j^T X^T F alone. A
+// multi-dof joint is one step, from its last sub-body to the parent of its first.
+template <bool MultiDof, typename S>
+ROBODYN_KERNEL void carry_down(const Model& model, const DataTpl<S>& data, int i, int v, Vector6<S>& F, MatrixX<S>& M) {
+  for (int j = i; crba_parent<MultiDof>(model, j) >= 0;) {
+    const int pj = crba_parent<MultiDof>(model, j), jv = data.idx_v[pj];
+    const Placement X(data, j);
+    if (MultiDof && detail::ends_multi_dof(model, pj)) {
+      F = X.apply_transpose(F);
+      multi_dof_rows(model, data, pj, v, F, M);
+    } else if (model.parent[pj] < 0) {
+      M(v, jv) = M(jv, v) = X.transposed_component(F);
+      break;
+    } else {
+      F = X.apply_transpose(F);
+      M(v, jv) = M(jv, v) = X.parent_component(F);
+    }
+    j = pj;
+  }
+}
+
+// the tree's joint-space inertia matrix into M (tree_dof x tree_dof), RBDA Table 6.2, with CRBA's
+// frames placed at q; a multi-dof joint at its last sub-body, as one body of several columns
+template <bool MultiDof, typename S>
 void tree_crba(const Model& model, DataTpl<S>& data, MatrixX<S>& M) {
   const int n = model.nbodies();
   M.setZero();  // entries of bodies on different branches stay zero
   for (int i = n - 1; i >= 0; --i) {
+    const bool sub_body = MultiDof && model.configuration[i] != JointConfiguration::Scalar;
+    if (sub_body && !detail::ends_multi_dof(model, i)) continue;
     // composite inertia of the subtree rooted at i, handed to the parent
-    const int p = model.parent[i];
+    const int p = crba_parent<MultiDof>(model, i);
     if (p >= 0) Placement(data, i).add_congruence(data.Ic[p], data.Ic[i]);
-    // F = Ic_i S_i, carried down the path to the base: M_ij = S_j^T F; the last step, into a
-    // root body j, computes S_j^T X^T F alone
+    if (sub_body) {
+      for (int k = model.joint_first[i]; k <= i; ++k) {
+        Vector6<S> F = data.Ic[i].column(data.crba_frame[k].motion_axis);
+        multi_dof_rows(model, data, i, data.idx_v[k], F, M);
+        carry_down<MultiDof>(model, data, i, data.idx_v[k], F, M);
+      }
+      continue;
+    }
     const int k = detail::axis_index(model.joint_type[i]), iv = data.idx_v[i];
     Vector6<S> F = data.Ic[i].column(k);
     M(iv, iv) = component(F, k);
-    for (int j = i; model.parent[j] >= 0;) {
-      const int pj = model.parent[j], jv = data.idx_v[pj];
-      const Placement X(data, j);
-      if (model.parent[pj] < 0) {
-        M(iv, jv) = M(jv, iv) = X.transposed_component(F);
-        break;
-      }
-      F = X.apply_transpose(F);
-      M(iv, jv) = M(jv, iv) = X.parent_component(F);
-      j = pj;
-    }
+    carry_down<MultiDof>(model, data, i, iv, F, M);
   }
 }
 
@@ -203,16 +242,18 @@ void check_model(const Model& model, const Data& data) {
 // M + B_m in the coordinates q from the joints' sines and cosines at the tree's q_tree
 void mass_matrix(const Model& model, Data& data, const double* q_tree) {
   check_model(model, data);
-  if (model.has_multi_dof_joints())
+  if (model.has_multi_dof_joints()) {
+    // no coordinate map: maps are for models of 1-dof joints
     place_crba_frames<true>(model, data, q_tree);
-  else
-    place_crba_frames<false>(model, data, q_tree);
-  if (model.has_coordinate_map()) {
+    tree_crba<true>(model, data, data.M);
+  } else if (model.has_coordinate_map()) {
     // M = T^T M_tree T
-    tree_crba(model, data, data.M_tree);
+    place_crba_frames<false>(model, data, q_tree);
+    tree_crba<false>(model, data, data.M_tree);
     detail::inertia_from_tree(model, data);
   } else {
-    tree_crba(model, data, data.M);
+    place_crba_frames<false>(model, data, q_tree);
+    tree_crba<false>(model, data, data.M);
   }
   if (model.has_motors()) data.M += model.B_m;
 }
@@ -229,8 +270,9 @@ namespace detail {
 
 void joint_sin_cos(const Model& model, Data& data, const ConstVectorRef& q) {
   check_configuration(model, q);
-  sin_cos(to_tree(model, data, q, nullptr, nullptr).q, data.sin_q.data(), data.cos_q.data(),
-          static_cast<int>(data.sin_q.size()));
+  const int b = data.trig_begin;
+  sin_cos(to_tree(model, data, q, nullptr, nullptr).q + b, data.sin_q.data() + b, data.cos_q.data() + b,
+          static_cast<int>(data.sin_q.size()) - b);
 }
 
 void crba_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q) {

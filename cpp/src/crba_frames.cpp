@@ -44,8 +44,10 @@ std::vector<CrbaFrame> crba_frames(const Model& model) {
     const double norm = std::hypot(E(2, 0), E(2, 1));
     if (norm > 0.0) turn[p] = Eigen::Vector2d(E(2, 1), -E(2, 0)) / norm;
   }
-  // a multi-dof joint's first sub-body keeps its axes: its placement at q is a general one
-  for (int first : model.multi_dof_first) turn[first] = Eigen::Vector2d(1.0, 0.0);
+  // a multi-dof joint's first and last sub-bodies keep their axes: the joint's placement at q is a
+  // general one, and its S are unit vectors in the last one's frame
+  for (int c = 0; c < n; ++c)
+    if (model.joint_first[c] != c) turn[c] = turn[model.joint_first[c]] = Eigen::Vector2d(1.0, 0.0);
   std::vector<CrbaFrame> frames(n);
   for (int c = 0; c < n; ++c) {
     const int p = model.parent[c];
@@ -54,10 +56,11 @@ std::vector<CrbaFrame> crba_frames(const Model& model) {
     CrbaFrame& b = frames[c];
     b.X_tree = Transform{R_c.transpose() * E0, R_p.transpose() * model.X_tree[c].r};
     b.I = model.I[c].transformed_by_transpose(Transform{R_c, Vector3d::Zero()});
-    if (p >= 0) b.parent_axis = model.joint_type[p] == JointType::Revolute ? 2 : 5;
+    const int joint_parent = model.parent[model.joint_first[c]];  // forces are handed to its joint
+    if (joint_parent >= 0) b.parent_axis = model.joint_type[joint_parent] == JointType::Revolute ? 2 : 5;
     if (p >= 0) b.parent_turn = turn[p];
     b.split = model.joint_type[c] == JointType::Revolute && model.configuration[c] == JointConfiguration::Scalar &&
-              (p < 0 ? E0(2, 0) == 0.0 : first_child[p] == c);
+              (p < 0 ? E0(2, 0) == 0.0 : first_child[p] == c && model.joint_first[p] == p);
     if (!b.split) continue;
     const double a = std::atan2(E0(1, 0), E0(0, 0)), alpha = std::atan2(E0(2, 1), E0(2, 2));
     const double theta = std::atan2(turn[c].y(), turn[c].x()) - a;
@@ -70,6 +73,8 @@ std::vector<CrbaFrame> crba_frames(const Model& model) {
     // the placement these parameters define, for the general code
     b.X_tree.E = rotation_z(Eigen::Vector2d(b.c_theta, b.s_theta)).transpose() * rotation_x(b.c_alpha, b.s_alpha);
   }
+  for (int c = 0; c < n; ++c)
+    if (model.configuration[c] != JointConfiguration::Scalar) model.joint_motion[c].cwiseAbs().maxCoeff(&frames[c].motion_axis);
   return frames;
 }
 

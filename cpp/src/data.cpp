@@ -20,6 +20,9 @@ DataTpl<Scalar>::DataTpl(const Model& model) {
   const int nq_tree = n + static_cast<int>(model.multi_dof_first.size());
   sin_q = VectorX<Scalar>::Zero(nq_tree);
   cos_q = VectorX<Scalar>::Ones(nq_tree);
+  trig_begin = nq_tree;
+  for (int i = n - 1; i >= 0; --i)
+    if (model.configuration[i] == JointConfiguration::Scalar) trig_begin = idx_q[i];
   X_up.resize(n);
   oR.assign(n, Matrix3<Scalar>::Identity());
   op.assign(n, Vector3<Scalar>::Zero());

@@ -84,20 +84,29 @@ inline void joint_placement(JointConfiguration c, const S* q_j, Matrix3<S>& R, V
     p.setZero();
 }
 
-/// ^i X_parent(i) of a multi-dof joint's first sub-body i at the configuration q_j: the joint frame
-/// (X_tree), the child placed in it, then the sub-body's axes, the child's turned (y, z, x)
+/// ^c X_parent(first) of the multi-dof joint whose first sub-body is `first`, at its configuration
+/// q_j: the joint frame (X_tree), then the child c placed in it. The joint's last sub-body has the
+/// child's axes (Model::add_body).
 template <typename S>
-inline TransformTpl<S> multi_dof_transform(const Model& model, int i, const S* q_j) {
+inline TransformTpl<S> multi_dof_joint_transform(const Model& model, int first, const S* q_j) {
   Matrix3<S> R;
   Vector3<S> p;
-  joint_placement(model.configuration[i], q_j, R, p);
-  const Transform& J = model.X_tree[i];
-  const Matrix3<S> E = R.transpose() * J.E;  // parent coordinates to child coordinates
+  joint_placement(model.configuration[first], q_j, R, p);
+  const Transform& J = model.X_tree[first];
+  return TransformTpl<S>{R.transpose() * J.E, J.r + J.E.transpose() * p};
+}
+
+/// ^i X_parent(i) of a multi-dof joint's first sub-body i at the configuration q_j: the child
+/// placed by the joint (multi_dof_joint_transform), then the sub-body's axes, the child's turned
+/// (y, z, x)
+template <typename S>
+inline TransformTpl<S> multi_dof_transform(const Model& model, int i, const S* q_j) {
+  const TransformTpl<S> X_c = multi_dof_joint_transform(model, i, q_j);
   TransformTpl<S> X;
-  X.E.row(0) = E.row(1);
-  X.E.row(1) = E.row(2);
-  X.E.row(2) = E.row(0);
-  X.r = J.r + J.E.transpose() * p;
+  X.E.row(0) = X_c.E.row(1);
+  X.E.row(1) = X_c.E.row(2);
+  X.E.row(2) = X_c.E.row(0);
+  X.r = X_c.r;
   return X;
 }
 

@@ -42,6 +42,7 @@ struct CrbaFrame {
   double c_theta = 1.0, s_theta = 0.0;  // cos and sin of theta
   double c_alpha = 1.0, s_alpha = 0.0, c_2alpha = 1.0, s_2alpha = 0.0;  // cos and sin of alpha and 2 alpha
   Eigen::Vector2d parent_turn{1.0, 0.0};  // a multi-dof joint's first sub-body: (cos, sin) of its parent's turn
+  int motion_axis = 0;  // a multi-dof joint's sub-body: its S = e_k in the joint's last sub-body's frame
 };
 
 /// CRBA's frames of every body of `model`.
@@ -96,6 +97,7 @@ struct DataTpl {
 
   // kinematics, per body (internal frames)
   VectorX<Scalar> sin_q, cos_q;        // sin and cos of each joint coordinate of the tree (revolute joints)
+  int trig_begin = 0;  // the first entry of sin_q, cos_q computed: those before are multi-dof configurations
   std::vector<TransformTpl<Scalar>> X_up;  // ^i X_parent(i) at the current q
   std::vector<Matrix3<Scalar>> oR;     // internal frame axes in base coordinates
   std::vector<Vector3<Scalar>> op;     // internal frame origin in base coordinates
