@@ -63,7 +63,7 @@ namespace {
 template <typename MultiDof, typename OneDof>
 void for_each_joint(const Model& model, MultiDof&& f, OneDof&& g) {
   int iq = 0;
-  for (int i = 0; i < model.nbodies(); ++i) {
+  for (int i = 0; i < model.nv(); ++i) {  // coordinate i is body i's, or the map's 1-dof coordinate i
     const JointConfiguration c = model.configuration[i];
     if (c == JointConfiguration::Scalar) g(i, iq);
     else if (c != JointConfiguration::Rigid) f(i, iq);

@@ -146,7 +146,7 @@ void place_crba_frames(const Model& model, DataTpl<S>& data, const S* q) {
     const detail::CrbaFrame& b = data.crba_frame[i];
     const int iq = data.idx_q[i];
     if (multi_dof && model.configuration[i] != JointConfiguration::Scalar) {
-      if (!detail::ends_multi_dof(model, i)) continue;
+      if (detail::massless_sub_body(model, i)) continue;
       data.Ic[i] = b.I;
       data.X_crba[i] = multi_dof_placement(model, data, model.joint_first[i], q);
       continue;
@@ -209,8 +209,8 @@ void tree_crba(const Model& model, DataTpl<S>& data, MatrixX<S>& M) {
   const int n = model.nbodies();
   M.setZero();  // entries of bodies on different branches stay zero
   for (int i = n - 1; i >= 0; --i) {
-    const bool sub_body = MultiDof && model.configuration[i] != JointConfiguration::Scalar;
-    if (sub_body && !detail::ends_multi_dof(model, i)) continue;
+    if (MultiDof && detail::massless_sub_body(model, i)) continue;
+    const bool sub_body = MultiDof && detail::ends_multi_dof(model, i);  // a multi-dof joint's last
     // composite inertia of the subtree rooted at i, handed to the parent
     const int p = crba_parent<MultiDof>(model, i);
     if (p >= 0) Placement(data, i).add_congruence(data.Ic[p], data.Ic[i]);
@@ -242,19 +242,15 @@ void check_model(const Model& model, const Data& data) {
 // M + B_m in the coordinates q from the joints' sines and cosines at the tree's q_tree
 void mass_matrix(const Model& model, Data& data, const double* q_tree) {
   check_model(model, data);
+  MatrixXd& M = model.has_coordinate_map() ? data.M_tree : data.M;
   if (model.has_multi_dof_joints()) {
-    // no coordinate map: maps are for models of 1-dof joints
     place_crba_frames<true>(model, data, q_tree);
-    tree_crba<true>(model, data, data.M);
-  } else if (model.has_coordinate_map()) {
-    // M = T^T M_tree T
-    place_crba_frames<false>(model, data, q_tree);
-    tree_crba<false>(model, data, data.M_tree);
-    detail::inertia_from_tree(model, data);
+    tree_crba<true>(model, data, M);
   } else {
     place_crba_frames<false>(model, data, q_tree);
-    tree_crba<false>(model, data, data.M);
+    tree_crba<false>(model, data, M);
   }
+  if (model.has_coordinate_map()) detail::inertia_from_tree(model, data);  // M = T^T M_tree T
   if (model.has_motors()) data.M += model.B_m;
 }
 

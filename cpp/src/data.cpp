@@ -86,7 +86,7 @@ DataTpl<Scalar>::DataTpl(const Model& model) {
   dq_tree = MatrixX<Scalar>::Zero(n, n);
   dqd_tree = MatrixX<Scalar>::Zero(n, n);
   dtree_T = MatrixX<Scalar>::Zero(n, N);
-  q_tree = VectorX<Scalar>::Zero(n);
+  q_tree = VectorX<Scalar>::Zero(nq_tree);
   qd_tree = VectorX<Scalar>::Zero(n);
   qdd_tree = VectorX<Scalar>::Zero(n);
   tau_tree = VectorX<Scalar>::Zero(n);

@@ -170,14 +170,14 @@ void detail::rigid_derivatives(const Model& model, Data& data, const ConstVector
                                const double* qdd, bool with_gravity, const std::vector<Inertia>& inertia,
                                MatrixXd& dq, MatrixXd* dqd) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
-  if (!model.has_coordinate_map()) {
-    if (model.has_multi_dof_joints())
-      tree_derivatives<true>(model, data, s, with_gravity, inertia, dq, dqd);
-    else
-      tree_derivatives<false>(model, data, s, with_gravity, inertia, dq, dqd);
-    return;
-  }
-  tree_derivatives<false>(model, data, s, with_gravity, inertia, data.dq_tree, dqd ? &data.dqd_tree : nullptr);
+  const bool mapped = model.has_coordinate_map();
+  MatrixXd& dq_tree = mapped ? data.dq_tree : dq;
+  MatrixXd* dqd_tree = mapped && dqd ? &data.dqd_tree : dqd;
+  if (model.has_multi_dof_joints())
+    tree_derivatives<true>(model, data, s, with_gravity, inertia, dq_tree, dqd_tree);
+  else
+    tree_derivatives<false>(model, data, s, with_gravity, inertia, dq_tree, dqd_tree);
+  if (!mapped) return;
   project(model, data, data.dq_tree, dq);
   if (dqd) project(model, data, data.dqd_tree, *dqd);
 }

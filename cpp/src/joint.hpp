@@ -182,6 +182,11 @@ inline Vector6<S> motion_in_base(const DataTpl<S>& data, int i, const Vector6<S>
 /// Whether body i is the last sub-body of a multi-dof joint.
 inline bool ends_multi_dof(const Model& model, int i) { return model.joint_first[i] != i; }
 
+/// Whether body i is a sub-body of a multi-dof joint before its last, which carries no mass.
+inline bool massless_sub_body(const Model& model, int i) {
+  return model.configuration[i] != JointConfiguration::Scalar && !ends_multi_dof(model, i);
+}
+
 /// The parent of the joint that moves body i: the body before a multi-dof joint's first sub-body.
 inline int joint_parent(const Model& model, int i) { return model.parent[model.joint_first[i]]; }
 

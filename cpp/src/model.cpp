@@ -1,5 +1,6 @@
 #include "robodyn/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -232,14 +233,29 @@ int Model::add_multi_dof_body_(const std::string& name, int f, const std::string
   return nbodies() - 1;
 }
 
+void Model::require_multi_dof_kept(const MatrixXd& T_, const VectorXd& q0_) const {
+  for (int i = 0; i < nbodies(); ++i) {
+    if (configuration[i] == JointConfiguration::Scalar) continue;
+    const bool kept = i < T_.cols() && q0_[i] == 0.0 && T_(i, i) == 1.0 && (T_.row(i).array() != 0.0).count() == 1 &&
+                      (T_.col(i).array() != 0.0).count() == 1;
+    if (!kept) {
+      int first = i;
+      while (configuration[first] == JointConfiguration::Rigid) --first;
+      const auto k = std::find(multi_dof_first.begin(), multi_dof_first.end(), first) - multi_dof_first.begin();
+      throw ModelError("coordinate map: the multi-dof joint '" + multi_dof_names[k] + "' must keep its coordinates: " +
+                       "row and column " + std::to_string(i) + " of T the unit vector e_" + std::to_string(i) +
+                       " and q0[" + std::to_string(i) + "] = 0 (q_tree = T q + q0 maps 1-dof coordinates; a " +
+                       "multi-dof joint after a coordinate the map removes is not available)");
+    }
+  }
+}
+
 bool Model::is_tree() const {
   return !has_coordinate_map() && (!has_motors() || B_m.isDiagonal(0.0));
 }
 
 void Model::set_coordinate_map(const MatrixXd& T_, const VectorXd& q0_, const std::vector<std::string>& names,
                                const std::vector<JointLimits>& lims) {
-  if (has_multi_dof_joints())
-    throw ModelError("coordinate map: not available on a model with multi-dof joints (joint '" + multi_dof_names[0] + "')");
   const Eigen::Index n = T_.cols();
   if (T_.rows() != tree_dof() || q0_.size() != tree_dof())
     throw ModelError("coordinate map: T must have " + std::to_string(tree_dof()) + " rows and q0 as many entries, got " +
@@ -248,6 +264,7 @@ void Model::set_coordinate_map(const MatrixXd& T_, const VectorXd& q0_, const st
   require_finite("coordinate map q0", q0_);
   if (n == 0 || Eigen::FullPivLU<MatrixXd>(T_).rank() < n)
     throw ModelError("coordinate map: T must have full column rank (independent coordinates)");
+  require_multi_dof_kept(T_, q0_);
   if (static_cast<Eigen::Index>(names.size()) != n || static_cast<Eigen::Index>(lims.size()) != n)
     throw ModelError("coordinate map: give one name and one limit per coordinate (" + std::to_string(n) + ")");
   T = T_;

@@ -107,15 +107,12 @@ void tree_gravity(const Model& model, DataTpl<S>& data, const S* q, VectorX<S>& 
 void forces_from_sin_cos(const Model& model, Data& data, const ConstVectorRef& q, const double* qd,
                          const double* qdd, bool with_gravity, const ExternalForces* fext, VectorXd& out) {
   const detail::TreeState s = detail::to_tree(model, data, q, qd, qdd);
-  if (!model.has_coordinate_map()) {
-    if (model.has_multi_dof_joints())
-      newton_euler<true>(model, data, s, with_gravity, fext, out);
-    else
-      newton_euler<false>(model, data, s, with_gravity, fext, out);
-    return;
-  }
-  newton_euler<false>(model, data, s, with_gravity, fext, data.tau_tree);  // a coordinate map: 1-dof joints
-  detail::forces_from_tree(model, data.tau_tree, out);
+  VectorXd& tau = model.has_coordinate_map() ? data.tau_tree : out;
+  if (model.has_multi_dof_joints())
+    newton_euler<true>(model, data, s, with_gravity, fext, tau);
+  else
+    newton_euler<false>(model, data, s, with_gravity, fext, tau);
+  if (model.has_coordinate_map()) detail::forces_from_tree(model, data.tau_tree, out);
 }
 
 // The same with the sines and cosines taken first
@@ -153,15 +150,12 @@ const VectorXd& rnea(const Model& model, Data& data, const ConstVectorRef& q, co
 const VectorXd& gravity_torque(const Model& model, Data& data, const ConstVectorRef& q) {
   detail::check_configuration(model, q);
   const detail::TreeState s = detail::to_tree(model, data, q, nullptr, nullptr);
-  if (!model.has_coordinate_map()) {
-    if (model.has_multi_dof_joints())
-      tree_gravity<true>(model, data, s.q, data.g);
-    else
-      tree_gravity<false>(model, data, s.q, data.g);
-    return data.g;
-  }
-  tree_gravity<false>(model, data, s.q, data.tau_tree);  // a coordinate map: 1-dof joints
-  detail::forces_from_tree(model, data.tau_tree, data.g);
+  VectorXd& g = model.has_coordinate_map() ? data.tau_tree : data.g;
+  if (model.has_multi_dof_joints())
+    tree_gravity<true>(model, data, s.q, g);
+  else
+    tree_gravity<false>(model, data, s.q, g);
+  if (model.has_coordinate_map()) detail::forces_from_tree(model, data.tau_tree, data.g);
   return data.g;
 }
 

@@ -103,14 +103,6 @@ JointLimits limits_of(const ::urdf::Joint& joint) {
   return l;
 }
 
-// Viscous and Coulomb friction from <dynamics damping="" friction="">.
-JointFriction friction_of(const ::urdf::JointDynamics& dynamics) {
-  JointFriction f;
-  f.viscous = dynamics.damping;
-  f.coulomb_pos = f.coulomb_neg = dynamics.friction;
-  return f;
-}
-
 // The tokens of a link name that mark a tool frame, most specific first (tool0 is the flange
 // frame of ROS-Industrial arms; "ee"/"eef"/"end effector" and "hand" the usual others)
 const std::vector<std::vector<std::string>> tool_tokens = {
@@ -454,6 +446,19 @@ class Builder {
     return std::find(model_.joint_names.begin(), model_.joint_names.end(), name) != model_.joint_names.end();
   }
 
+  // A multi-dof joint after the first mimic joint in the tree's order: the map would move its
+  // coordinates, which it must keep (Model::set_coordinate_map)
+  void refuse_moved_multi_dof(const std::vector<Follow>& follows) const {
+    int follower = 0;
+    while (follows[follower].master == model_.joint_names[follower]) ++follower;
+    for (std::size_t k = 0; k < model_.multi_dof_first.size(); ++k)
+      if (model_.multi_dof_first[k] > follower)
+        throw ModelError("joint '" + model_.joint_names[follower] + "' <mimic>: the multi-dof joint '" +
+                         model_.multi_dof_names[k] + "' comes after it in the tree, and the coordinate map " +
+                         "of mimic joints keeps a multi-dof joint's coordinates only before the first mimic " +
+                         "joint; load with mimic=False to keep every joint independent");
+  }
+
   // q_tree = T q + q0 over the independent joints, when some joint mimics another
   void map_mimic_joints() {
     const int n = model_.tree_dof();
@@ -463,13 +468,9 @@ class Builder {
       const bool one_dof = model_.configuration[i] == JointConfiguration::Scalar;
       follows[i] = one_dof ? follow(model_.joint_names[i]) : Follow{model_.joint_names[i]};
       any = any || follows[i].master != model_.joint_names[i];
-      if (any && model_.has_multi_dof_joints())
-        throw ModelError("joint '" + model_.joint_names[i] + "' <mimic>: mimic joints are not available yet with the "
-                         "multi-dof joint '" + model_.multi_dof_names[0] +
-                         "' (a floating base, floating or planar joint); load with mimic=False to keep every "
-                         "joint independent");
     }
     if (!any) return;
+    refuse_moved_multi_dof(follows);
     std::vector<int> column(n, -1);
     std::vector<std::string> names;
     std::vector<JointLimits> limits;

@@ -22,8 +22,10 @@ NQ = {_Configuration.Scalar: 1, _Configuration.FreeFlyer: 7, _Configuration.Sphe
 
 
 def configuration_offsets(model: _core.Model) -> np.ndarray:
-    """The offset in q of each body's configuration entries (Data's idx_q)."""
-    sizes = [NQ[c] for c in model.configurations]
+    """The offset in q of each of the nv coordinates' configuration entries. Coordinate i has body
+    i's configuration: a multi-dof joint keeps its coordinates under a coordinate map, which maps
+    1-dof coordinates only (Model.set_coordinate_map); without a map these are Data's idx_q."""
+    sizes = [NQ[c] for c in model.configurations[:model.nv]]
     return np.concatenate([[0], np.cumsum(sizes[:-1])]).astype(int) if sizes else np.zeros(0, dtype=int)
 
 

@@ -496,11 +496,11 @@ class Robot(System):
         quaternions are uniform on the unit sphere S^3 (normalized Gaussian 4-vectors).
         """
         rng = np.random.default_rng(rng)
-        model, limits = self._model, self._model.limits
+        model, limits, types = self._model, self._model.limits, self.joint_types
         q = self.neutral()
         for i, (kind, iq) in enumerate(zip(model.configurations, _multi_dof.configuration_offsets(model))):
             if kind == _core.JointConfiguration.Scalar:
-                span = np.pi if model.joint_types[i] == _core.JointType.Revolute else 1.0
+                span = np.pi if types[i] == "revolute" else 1.0
                 lo, hi = limits[i].lower, limits[i].upper
                 lo = lo if np.isfinite(lo) else (hi - 2.0 * span if np.isfinite(hi) else -span)
                 hi = hi if np.isfinite(hi) else lo + 2.0 * span
@@ -611,6 +611,10 @@ class Robot(System):
         column without one is named q1..qN and unlimited. Every algorithm
         then evaluates the mapped model (tau = T^T tau_tree, M = T^T M_tree T, docs/architecture.md);
         motors and friction, which act on q, are cleared. Replaces any earlier map.
+
+        With multi-dof joints the map acts on the velocities (v_tree = T v) and on the 1-dof joints'
+        configurations; a multi-dof joint keeps its coordinates (its rows and columns of T unit
+        vectors at its own indices, q0 = 0 there), else ValueError (docs/math.md §1.6).
         """
         n = self._model.tree_dof
         T = real_array(T, "T")

@@ -187,11 +187,86 @@ def test_floating_base_is_pinocchios(path):
 MIMIC_FILES = [p for p in FILES if _has_mimic(p)]
 
 
+def _tree_configuration(robot, q):
+    """The tree's q of a mapped floating robot at its q: the free-flyer's 7 entries, then
+    q_tree = T q + q0 on the 1-dof joints (the map keeps the free-flyer's coordinates)."""
+    T, q0 = robot.coordinate_map
+    assert robot.model.multi_dof_first == [0] and np.array_equal(T[:6, :6], np.eye(6))
+    return np.concatenate([q[:7], (T @ np.concatenate([np.zeros(6), q[7:]]) + q0)[6:]])
+
+
 @pytest.mark.parametrize("path", MIMIC_FILES, ids=_name)
-def test_mimic_joints_with_a_floating_base_are_refused(path):
-    with pytest.raises(ValueError, match=r"<mimic>: mimic joints are not available yet with the multi-dof joint "
-                                         r"'root_joint'.*mimic=False"):
-        _load(path, floating_base=True)
+def test_mimic_joints_on_a_floating_base_are_pinocchios_projected(path):
+    """Mimic joints and a free-flyer: the coordinate map acts on the velocities (v_tree = T v) and
+    on the 1-dof joints' configurations; every quantity is Pinocchio's (its joints independent)
+    projected by T: tau = T^T tau_tree, M = T^T M_tree T, A_G = A_G,tree T, d tau/dq = T^T (.) T."""
+    robot = _load(path, floating_base=True)
+    model = _pinocchio_floating(path)
+    model.gravity.linear = np.asarray(robot.gravity, dtype=float)
+    data = model.createData()
+    layout = Layout(_load(path, floating_base=True, mimic=False), model)
+    T, _ = robot.coordinate_map
+    p = layout.permutation()
+    assert robot.nv < robot.model.tree_dof and (robot.nq, robot.nv) == (robot.nv + 1, T.shape[1])
+    rng = np.random.default_rng(len(robot.body_names))
+    for _ in range(2):
+        q = robot.random_configuration(rng)
+        v, a, dv = rng.normal(size=robot.nv), rng.normal(size=robot.nv), rng.normal(size=robot.nv)
+        q_pin = layout.theirs_q(_tree_configuration(robot, q))
+        vp, ap = np.empty(model.nv), np.empty(model.nv)
+        vp[p], ap[p] = T @ v, T @ a
+        Tp = np.empty((model.nv, robot.nv))
+        Tp[p] = T  # v_pin = Tp v
+
+        _assert_close("inverse_dynamics", robot.inverse_dynamics(q, v, a), Tp.T @ pin.rnea(model, data, q_pin, vp, ap))
+        M = np.triu(pin.crba(model, data, q_pin))
+        _assert_close("mass_matrix", robot.mass_matrix(q), Tp.T @ (M + np.triu(M, 1).T) @ Tp)
+        _assert_close("gravity_torque", robot.gravity_torque(q),
+                      Tp.T @ pin.computeGeneralizedGravity(model, data, q_pin))
+        _assert_close("centroidal_momentum_matrix", robot.centroidal_momentum_matrix(q),
+                      pin.computeCentroidalMap(model, data, q_pin) @ Tp)
+        dq, dqd, _ = pin.computeRNEADerivatives(model, data, q_pin, vp, ap)
+        ours = robot.inverse_dynamics_derivatives(q, v, a)
+        _assert_close("d tau / dq", ours[0], Tp.T @ dq @ Tp)
+        _assert_close("d tau / dqd", ours[1], Tp.T @ dqd @ Tp)
+        # the exponential on the free-flyer and q + v on the 1-dof coordinates, as Pinocchio's on the tree
+        _assert_close("integrate", layout.theirs_q(_tree_configuration(robot, robot.integrate(q, dv, 1.0))),
+                      pin.integrate(model, q_pin, Tp @ dv))
+        Mq = robot.mass_matrix(q)
+        if np.linalg.eigvalsh(Mq)[0] > 1e-12 * np.abs(Mq).max():  # romeo's massless thumbs make M singular
+            tau = robot.inverse_dynamics(q, v, a)
+            _assert_close("forward_dynamics", Mq @ robot.forward_dynamics(q, v, tau), Mq @ a)
+
+
+def test_mimic_joints_on_a_floating_base_conserve_momentum_and_energy():
+    """talos with its mimic fingers, unactuated without gravity: the exponential on the free-flyer
+    and q + v dt on the mapped joints keep the centroidal momentum and the kinetic energy."""
+    path = next(p for p in MIMIC_FILES if p.name == "talos_full_v2.urdf")
+    robot = _load(path, floating_base=True, gravity=[0.0, 0.0, 0.0])
+    rng = np.random.default_rng(1)
+    q, v = robot.random_configuration(rng), 0.3 * rng.normal(size=robot.nv)
+    x = rd.simulate(robot, np.concatenate([q, v]), 0.2, 1e-4, control=np.zeros((1, robot.nu))).x[-1]
+    q1, v1 = x[:robot.nq], x[robot.nq:]
+    assert np.abs(robot.centroidal_momentum(q1, v1) - robot.centroidal_momentum(q, v)).max() < 1e-9
+    assert abs(robot.kinetic_energy(q1, v1) - robot.kinetic_energy(q, v)) < 1e-9
+
+
+def test_a_map_that_moves_a_multi_dof_joints_coordinates_is_refused():
+    """The map maps 1-dof coordinates: a free-flyer's rows and columns must stay unit vectors."""
+    robot = rd.Robot()
+    robot.add_body("trunk", "base", "floating", mass=1.0, inertia=np.eye(3) * 0.1)
+    robot.add_body("arm", "trunk", "revolute", axis=[0, 0, 1], mass=1.0, inertia=np.eye(3) * 0.1)
+    T = np.eye(7)
+    T[6, 0] = 1.0  # the arm would follow the base's x
+    with pytest.raises(ValueError, match=r"the multi-dof joint 'trunk_joint' must keep its coordinates: row and "
+                                         r"column 0 of T the unit vector e_0"):
+        robot.set_coordinate_map(T)
+    moved = np.zeros((7, 7))
+    moved[0, 6] = moved[6, 0] = 1.0  # the arm's coordinate first
+    moved[1:6, 1:6] = np.eye(5)
+    with pytest.raises(ValueError, match="must keep its coordinates"):
+        robot.set_coordinate_map(moved)
+    assert not robot.model.has_coordinate_map
 
 
 def test_the_mimic_files_among_them():

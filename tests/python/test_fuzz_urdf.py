@@ -447,12 +447,15 @@ def defect_mimic_unknown_joint(d, draw):
     return "no_such_joint"
 
 
-def defect_mimic_with_a_floating_joint(d, draw):
-    """A mimic joint in a robot with a floating joint (not available yet: mimic=False loads it)."""
-    _set_joint(d, d.joints[0], type=draw(st.sampled_from(["floating", "planar"])), limit=None)
+def defect_mimic_before_a_floating_joint(d, draw):
+    """A floating or planar joint below a mimic joint: the coordinate map would move its
+    coordinates, which it keeps only before the first mimic joint (mimic=False loads it)."""
+    master = first(d, ("revolute", "prismatic"))
     d.links.append(Link("follower_link"))
-    d.joints.append(Joint("follower", "revolute", d.joints[1].child, "follower_link", limit=dict(RICH_LIMIT),
-                          mimic={"joint": d.joints[1].name}))
+    d.joints.append(Joint("follower", "revolute", master.child, "follower_link", limit=dict(RICH_LIMIT),
+                          mimic={"joint": master.name}))
+    d.links.append(Link("late_link", "1", inertia=dict(RICH_INERTIA)))
+    d.joints.append(Joint("late", draw(st.sampled_from(["floating", "planar"])), "follower_link", "late_link"))
     return "follower"
 
 
@@ -483,7 +486,7 @@ DEFECTS = {f.__name__[len("defect_"):]: f for f in [
     defect_zero_axis, defect_planar_zero_axis, defect_bad_axis, defect_bad_origin, defect_reversed_limits, defect_negative_effort,
     defect_bad_limit_number, defect_missing_limit, defect_bad_dynamics, defect_duplicate_link,
     defect_duplicate_joint, defect_second_parent, defect_mimic_cycle, defect_mimic_unknown_joint,
-    defect_mimic_with_a_floating_joint, defect_cycle_through_root, defect_disconnected_link,
+    defect_mimic_before_a_floating_joint, defect_cycle_through_root, defect_disconnected_link,
     defect_missing_link]}
 
 

@@ -131,7 +131,9 @@ class Model {
   void set_gravity(const Vector3d& gravity);
 
   /// q_tree = T q + q0 with T (tree_dof x N) of full column rank; `names` and `limits`
-  /// describe the N coordinates. Clears motors and friction (they act on q).
+  /// describe the N coordinates. Clears motors and friction (they act on q). A multi-dof joint
+  /// keeps its coordinates: the rows and columns of its sub-bodies i are e_i, q0_i = 0 (the map
+  /// acts on the velocities, and on the configurations of 1-dof joints only).
   void set_coordinate_map(const MatrixXd& T, const VectorXd& q0, const std::vector<std::string>& names,
                           const std::vector<JointLimits>& limits);
 
@@ -188,6 +190,7 @@ class Model {
   std::vector<JointFriction> friction;  // per coordinate (empty: none)
 
  private:
+  void require_multi_dof_kept(const MatrixXd& T, const VectorXd& q0) const;  // set_coordinate_map's check
   Placement internal_placement_(int frame) const;  // frame placement in its body's internal frame
   void check_new_body_(const std::string& name, const std::string& joint_name, const JointLimits& limits) const;
   void push_body_(const std::string& name, int parent_body, const std::string& joint_name, JointType type,

@@ -1,4 +1,4 @@
-<!-- expect: refuse finger mimic mimic=False -->
+<!-- expect: accept -->
 <robot name="fuzz">
   <link name="world"/>
   <link name="hand"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
