@@ -34,6 +34,11 @@ void articulated_body(const Model& model, DataTpl<S>& data, const Eigen::Ref<con
     data.c_bias[i] = cross_motion(v, vJ);
     if (multi_dof && detail::ends_multi_dof(model, i))
       data.c_bias[i] += detail::motion_in_base(data, i, detail::multi_dof_bias(model, i, qd.data(), qd.data()));
+    if (multi_dof && detail::massless_sub_body(model, i)) {
+      data.IA[i].setZero();
+      data.pA[i].setZero();
+      continue;
+    }
     const InertiaTpl<S> Y = model.I[i].transformed_by_transpose(TransformTpl<S>{data.oR[i].transpose(), data.op[i]});
     data.IA[i] = Y.matrix();
     data.pA[i] = cross_force(v, Y * v);
