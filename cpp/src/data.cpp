@@ -26,6 +26,8 @@ DataTpl<Scalar>::DataTpl(const Model& model) {
   X_up.resize(n);
   oR.assign(n, Matrix3<Scalar>::Identity());
   op.assign(n, Vector3<Scalar>::Zero());
+  path.assign(n, 0);
+  for (int i = 0; i < n; ++i) serial = serial && model.parent[i] == i - 1;
   v.assign(n, Vector6<Scalar>::Zero());
   a.assign(n, Vector6<Scalar>::Zero());
   f.assign(n, Vector6<Scalar>::Zero());

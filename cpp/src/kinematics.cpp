@@ -14,6 +14,20 @@ ROBODYN_KERNEL void place_bodies(const Model& model, DataTpl<S>& data, const S* 
   for (int i = 0; i < model.nbodies(); ++i) detail::place_body(model, data, i, q, multi_dof);
 }
 
+// the bodies from `body` to the base placed at the tree's q, from the base outwards (the others
+// are left as they are)
+template <typename S>
+ROBODYN_KERNEL void place_path(const Model& model, DataTpl<S>& data, int body, const S* q) {
+  const bool multi_dof = model.has_multi_dof_joints();
+  if (data.serial) {  // the path is bodies 0..body
+    for (int i = 0; i <= body; ++i) detail::place_body(model, data, i, q, multi_dof);
+    return;
+  }
+  int depth = 0;
+  for (int j = body; j >= 0; j = model.parent[j]) data.path[depth++] = j;
+  while (depth > 0) detail::place_body(model, data, data.path[--depth], q, multi_dof);
+}
+
 // the origin of `frame` in the base, its body placed: op + oR (U.p + U.R p_frame), U the body's user frame
 template <typename S>
 inline Vector3<S> frame_origin(const Model& model, const DataTpl<S>& data, int frame) {
@@ -76,7 +90,8 @@ Placement frame_placement(const Model& model, const Data& data, int frame) {
 
 const Matrix6Xd& jacobian(const Model& model, Data& data, const ConstVectorRef& q, int frame, Reference reference) {
   detail::check_frame(model, frame);
-  forward_kinematics(model, data, q);
+  detail::check_configuration(model, q);
+  place_path(model, data, model.frames[frame].body, detail::to_tree(model, data, q, nullptr, nullptr).q);
   Matrix6Xd& J = model.has_coordinate_map() ? data.J_tree : data.J;
   const Vector3d p = frame_origin(model, data, frame);
   point_jacobian(model, data, model.frames[frame].body, p, J);

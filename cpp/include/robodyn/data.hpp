@@ -101,6 +101,8 @@ struct DataTpl {
   std::vector<TransformTpl<Scalar>> X_up;  // ^i X_parent(i) at the current q
   std::vector<Matrix3<Scalar>> oR;     // internal frame axes in base coordinates
   std::vector<Vector3<Scalar>> op;     // internal frame origin in base coordinates
+  std::vector<int> path;               // jacobian: the bodies from a frame's body to the base
+  bool serial = true;                  // a serial chain: body i's parent is body i - 1
 
   // Newton-Euler, per body
   std::vector<Vector6<Scalar>> v, a, f;

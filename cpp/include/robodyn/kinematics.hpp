@@ -34,8 +34,9 @@ Placement frame_placement(const Model& model, const Data& data, int frame);
 
 /// 6 x N Jacobian of `frame`, rows [linear; angular]: [v; omega] = J(q) qd, the twist in
 /// `reference`: the frame origin's velocity in base axes (LocalWorldAligned), the same in the
-/// frame's axes (Local), or the velocity of the body point at the base origin (World). Runs
-/// forward_kinematics. O(N * depth).
+/// frame's axes (Local), or the velocity of the body point at the base origin (World). Places
+/// the bodies on the frame's path to the base (data.X_up, oR, op; the other bodies' are left as
+/// they were). O(depth).
 const Matrix6Xd& jacobian(const Model& model, Data& data, const ConstVectorRef& q, int frame,
                           Reference reference = Reference::LocalWorldAligned);
 
