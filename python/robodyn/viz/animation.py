@@ -31,6 +31,7 @@ from typing import Any, Optional
 
 import numpy as np
 
+from .. import _core, _multi_dof
 from .._arrays import positive, real_array, require_finite
 
 __all__ = ["SUFFIXES", "animate", "animate_motions", "animate_simulation", "animate_trajectory", "strobe"]
@@ -58,6 +59,9 @@ class _Motion:
 
 def _samples(robot: Any, t: Any, q: Any, tau: Any = None, label: str = "") -> _Motion:
     """t (T,) increasing and finite, q and tau (T, N) finite: ValueError naming the culprit."""
+    if isinstance(getattr(robot, "model", None), _core.Model):
+        _multi_dof.refuse(robot.model, "robodyn.viz", "its motions have one entry per 1-dof joint, which draws "
+                                                      "robots of revolute and prismatic joints only")
     t = real_array(t, "t")
     if t.ndim != 1 or t.size == 0:
         raise ValueError(f"t has shape {t.shape}, expected (T,) with T >= 1")
