@@ -273,3 +273,23 @@ def test_a_closed_chain_is_drawn_as_its_tree(tmp_path):
     frames = gif_frames(run.animate(tmp_path / "chain.gif", progress=False))
     assert len(frames) == 10
     assert any(not np.array_equal(frames[0], f) for f in frames[1:])
+
+
+def test_a_floating_robot_animates_with_its_quaternions_normalized(tmp_path):
+    """q has nq entries: frames between samples interpolate them and normalize the quaternion
+    (equal to the samples at their times); the simulation's inputs u become torques S^T u."""
+    robot = rd.Robot()
+    robot.add_body("trunk", "base", "floating", mass=5.0, com=(0, 0, 0.05), inertia=0.1 * np.eye(3))
+    robot.add_body("arm", "trunk", "revolute", axis=(0, 1, 0), mass=1.0, com=(0, 0, 0.2), inertia=0.01 * np.eye(3))
+    x0 = np.concatenate([robot.neutral(), [0.0, 0.0, 1.0, 2.0, -1.0, 0.5, 0.0]])
+    res = rd.simulate(robot, x0, 0.5, 1e-3, control=np.array([[1.0]]))
+    motion = animation._samples(robot, res.t, res.x[:, :robot.nq])
+    times = np.linspace(0.0, 0.5, 37)
+    q = animation._configurations_at(robot, motion, times)
+    np.testing.assert_allclose(np.linalg.norm(q[:, 3:7], axis=1), 1.0, atol=1e-15)
+    np.testing.assert_allclose(animation._configurations_at(robot, motion, res.t[::50]), res.x[::50, :robot.nq],
+                               atol=1e-15)
+    assert len(gif_frames(res.animate(tmp_path / "tumble.gif", progress=False))) == 16
+    assert res.animate(tmp_path / "tumble.html", progress=False).stat().st_size > 0
+    with pytest.raises(ValueError, match=r"q has shape \(501, 7\), expected \(T, nq\) = \(501, 8\)"):
+        rd.viz.animate(robot, res.t, res.x[:, :robot.nv], tmp_path / "bad.html")

@@ -236,15 +236,3 @@ def test_only_robots_are_drawn():
     with pytest.raises(TypeError, match="got ClosedChainRobot .* a ClosedChainRobot: its .tree with tree coordinates"):
         Scene.from_robot(chain)
     assert Scene.from_robot(chain.tree).bodies[:3] == ["crank", "coupler", "rocker"]
-
-
-def test_robots_with_multi_dof_joints_are_refused():
-    """The viewer's sliders and the animations' motions have one entry per 1-dof joint: a floating
-    base is refused, naming its joint."""
-    robot = rd.Robot()
-    robot.add_body("trunk", "base", "floating", mass=1.0, inertia=0.1 * np.eye(3))
-    robot.add_body("arm", "trunk", "revolute", mass=1.0, inertia=0.1 * np.eye(3))
-    with pytest.raises(ValueError, match=r"robodyn.viz: joint 'trunk_joint' is a floating joint \(nq = 8 != nv = 7\)"):
-        Scene.from_robot(robot)
-    with pytest.raises(ValueError, match=r"robodyn.viz: joint 'trunk_joint' is a floating joint"):
-        rd.viz.animate(robot, [0.0, 1.0], np.tile(robot.neutral(), (2, 1)), "motion.html")

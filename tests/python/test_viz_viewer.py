@@ -95,7 +95,7 @@ def test_bad_input_is_refused_with_the_shapes(viewer):
         viewer.play(np.arange(3.0), np.zeros((4, 2)))
     with pytest.raises(ValueError, match="non-decreasing"):
         viewer.play([0.0, 1.0, 0.5], np.zeros((3, 2)))
-    with pytest.raises(ValueError, match=r"tau must have q's shape \(3, 2\), got \(3, 1\)"):
+    with pytest.raises(ValueError, match=r"tau must have shape \(T, N\) = \(3, 2\), got \(3, 1\)"):
         viewer.play(np.arange(3.0), np.zeros((3, 2)), tau=np.zeros((3, 1)))
     with pytest.raises(ValueError, match="speed must be positive, got 0"):
         viewer.play(np.arange(3.0), np.zeros((3, 2)), speed=0)
@@ -132,6 +132,41 @@ def test_a_simulation_plays_with_torque_bars_against_the_effort_limits():
         assert "left:0.0%;width:50.0%;height:8px;background:#d33" in bars
         viewer.toggles["Torques"].value = False
         assert not viewer._torque_panel.visible
+
+
+def floating_robot():
+    """A trunk on a free-flyer with a two-joint arm."""
+    robot = rd.Robot()
+    robot.add_body("trunk", "base", "floating", mass=5.0, com=(0, 0, 0.05), inertia=0.1 * np.eye(3))
+    robot.add_body("upper", "trunk", "revolute", axis=(0, 1, 0), mass=1.0, com=(0, 0, 0.2), inertia=0.01 * np.eye(3))
+    robot.add_body("lower", "upper", "revolute", axis=(0, 1, 0), origin=np.array(
+        [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.4], [0, 0, 0, 1.0]]), mass=1.0, com=(0, 0, 0.2),
+        inertia=0.01 * np.eye(3))
+    return robot
+
+
+def test_a_floating_robot_has_sliders_for_its_joints_and_moves_with_q():
+    """Sliders for the 1-dof joints only; the free-flyer's pose comes from q (nq entries), kept
+    when a slider moves; a simulation plays with its inputs u as torques S^T u."""
+    robot = floating_robot()
+    with Viewer(robot, port=free_port(), verbose=False) as viewer:
+        assert [s.label for s in viewer._sliders] == ["upper_joint", "lower_joint"]
+        placed(viewer, robot.neutral())
+        q = robot.random_configuration(3)
+        viewer.show(q)
+        placed(viewer, q)
+        assert [s.value for s in viewer._sliders] == pytest.approx(np.clip(q[7:], -np.pi, np.pi))
+        viewer._sliders[1].value = 0.25
+        _from_browser(viewer._from_sliders)(SimpleNamespace(client=object()))
+        placed(viewer, np.concatenate([q[:8], [0.25]]))
+        with pytest.raises(ValueError, match=r"Viewer.show: q must have shape \(9,\) for nq entries"):
+            viewer.show(np.zeros(robot.nv))
+        x0 = np.concatenate([robot.neutral(), np.zeros(robot.nv)])
+        result = rd.simulate(robot, x0, 0.05, 1e-3, control=np.array([[1.0, -2.0]]))
+        viewer.play(result, loop=False)
+        wait_for(lambda: not viewer.playing, 10.0, "the motion's end")
+        placed(viewer, result.x[-1, :robot.nq])
+        assert "upper_joint: 1 N·m" in viewer._torque_bars(result.u[-1] @ robot.selection_matrix)
 
 
 def test_toggles_show_frames_centres_of_mass_ellipsoids_and_gravity():

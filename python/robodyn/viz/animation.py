@@ -31,7 +31,6 @@ from typing import Any, Optional
 
 import numpy as np
 
-from .. import _core, _multi_dof
 from .._arrays import positive, real_array, require_finite
 
 __all__ = ["SUFFIXES", "animate", "animate_motions", "animate_simulation", "animate_trajectory", "strobe"]
@@ -58,27 +57,24 @@ class _Motion:
 
 
 def _samples(robot: Any, t: Any, q: Any, tau: Any = None, label: str = "") -> _Motion:
-    """t (T,) increasing and finite, q and tau (T, N) finite: ValueError naming the culprit."""
-    if isinstance(getattr(robot, "model", None), _core.Model):
-        _multi_dof.refuse(robot.model, "robodyn.viz", "its motions have one entry per 1-dof joint, which draws "
-                                                      "robots of revolute and prismatic joints only")
+    """t (T,) increasing and finite, q (T, nq) and tau (T, N) finite: ValueError naming the culprit."""
     t = real_array(t, "t")
     if t.ndim != 1 or t.size == 0:
         raise ValueError(f"t has shape {t.shape}, expected (T,) with T >= 1")
     require_finite(t, "t")
     if np.any(np.diff(t) <= 0):
         raise ValueError("t must be increasing")
-    N = robot.dof
     arrays = {}
-    for name, value in (("q", q), ("tau", tau)):
+    for name, value, N in (("q", q, robot.nq), ("tau", tau, robot.dof)):
         if value is None:
             continue
         x = real_array(value, name)
         if x.ndim == 1 and N == 1:
             x = x[:, None]
         if x.shape != (t.size, N):
-            raise ValueError(f"{name} has shape {x.shape}, expected (T, N) = ({t.size}, {N}): one row per "
-                             f"time of t {t.shape} and one column per joint of the robot")
+            size = "nq" if name == "q" and robot.nq != robot.dof else "N"
+            raise ValueError(f"{name} has shape {x.shape}, expected (T, {size}) = ({t.size}, {N}): one row per "
+                             f"time of t {t.shape} and one column per {'entry of q' if size == 'nq' else 'joint'}")
         require_finite(x, name)
         arrays[name] = x
     return _Motion(label, t, arrays["q"], arrays.get("tau"))
@@ -100,6 +96,14 @@ def _frame_times(start: float, stop: float, fps: float) -> np.ndarray:
 def _at(motion: _Motion, times: np.ndarray, values: np.ndarray) -> np.ndarray:
     """values (T, N) of the motion at `times`, linearly interpolated; held before and after it."""
     return np.stack([np.interp(times, motion.t, column) for column in values.T], axis=1)
+
+
+def _configurations_at(robot: Any, motion: Any, times: np.ndarray) -> np.ndarray:
+    """The motion's q (T, nq) at `times`: linearly interpolated, quaternions and planar (cos, sin)
+    then normalized (robot.normalize; successive samples on the same side of the sphere, as
+    robot.integrate and rd.simulate write them)."""
+    q = _at(motion, times, motion.q)
+    return robot.normalize(q) if robot.nq != robot.dof else q
 
 
 @contextlib.contextmanager
@@ -195,7 +199,9 @@ def animate_simulation(result: Any, path: Any, robot: Any = None, fps: float = 3
     drawn, tau = _drawn_robot(system), result.u
     if drawn.dof != system.dof:
         tau = None
-    return animate(drawn, result.t, result.x[:, :drawn.dof], path, fps=fps, tau=tau, progress=progress)
+    elif tau is not None and tau.shape[1] != drawn.dof:
+        tau = tau @ drawn.selection_matrix  # the actuated inputs u as joint torques S^T u
+    return animate(drawn, result.t, result.x[:, :drawn.nq], path, fps=fps, tau=tau, progress=progress)
 
 
 def animate_trajectory(trajectory: Any, robot: Any, path: Any, fps: float = 30.0, progress: bool = True,
@@ -298,7 +304,7 @@ class _Stage:
     def __init__(self, figure: Any, cell: Any, skeleton: _Skeleton, motion: _Motion, times: np.ndarray,
                  basis: Optional[np.ndarray], limits: Optional[np.ndarray], box: tuple) -> None:
         self.motion, self.skeleton, self.basis = motion, skeleton, basis
-        q = _at(motion, times, motion.q)
+        q = _configurations_at(skeleton.robot, motion, times)
         self.points = skeleton.points(q)
         self.tau = None if motion.tau is None or limits is None else _at(motion, times, motion.tau)
         resting = (times < motion.t[0]) | (times > motion.t[-1])
@@ -452,8 +458,9 @@ class _Figure:
         for stage in self.stages:
             m = stage.motion
             times = np.linspace(m.t[0], m.t[-1], poses)
-            points = self.skeleton.points(_at(m, times, m.q))
-            path_points = stage.project(self.skeleton.points(_at(m, np.linspace(m.t[0], m.t[-1], 200), m.q))[:, -1])
+            points = self.skeleton.points(_configurations_at(self.skeleton.robot, m, times))
+            path_points = stage.project(self.skeleton.points(
+                _configurations_at(self.skeleton.robot, m, np.linspace(m.t[0], m.t[-1], 200)))[:, -1])
             stage.ax.plot(*path_points.T, ls=":", color="0.4", lw=1)
             base = np.array(to_rgb(LINK_RGB))
             for j, p in enumerate(points):
@@ -538,7 +545,7 @@ def _html(robot: Any, motion: _Motion, times: np.ndarray, progress: bool) -> str
     from .scene import Scene
 
     scene = Scene.from_robot(robot)
-    poses = scene.poses(_at(motion, times, motion.q))  # (F, B, 4, 4)
+    poses = scene.poses(_configurations_at(robot, motion, times))  # (F, B, 4, 4)
     wxyz = tf.SO3.from_matrix(poses[..., :3, :3]).wxyz
     position = poses[..., :3, 3]
     with _quiet():

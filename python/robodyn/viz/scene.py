@@ -37,7 +37,6 @@ from typing import Any, NamedTuple, Optional
 import numpy as np
 import trimesh
 
-from .. import _multi_dof
 from . import _urdf
 
 JOINT_RGBA = (0.35, 0.45, 0.6, 1.0)
@@ -177,8 +176,6 @@ class Scene:
         if not all(hasattr(robot, name) for name in _ROBOT_API):
             raise TypeError(f"robodyn.viz draws a robodyn.Robot, got {type(robot).__name__} (an ElasticJointRobot: "
                             "its .rigid; a ClosedChainRobot: its .tree with tree coordinates)")
-        _multi_dof.refuse(robot.model, "robodyn.viz", "its sliders and motions have one entry per 1-dof joint, "
-                                                      "which draws robots of revolute and prismatic joints only")
         source = robot.urdf_source
         own = None if source is None else _urdf.parse(Path(source).read_text(encoding="utf-8")
                                                        if isinstance(source, Path) else source)
@@ -226,8 +223,8 @@ def _coms(robot: Any) -> dict:
 
 
 def _size(robot: Any) -> float:
-    """The largest distance of a frame origin from the base at q = 0, at least 0.1 m."""
-    q0 = np.zeros(robot.dof)
+    """The largest distance of a frame origin from the base at the neutral q, at least 0.1 m."""
+    q0 = robot.neutral()
     reach = [np.linalg.norm(robot.frame_placement(q0, frame)[:3, 3]) for frame in robot.frame_names]
     return max(0.1, float(max(reach, default=0.0)))
 

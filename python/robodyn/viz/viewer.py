@@ -6,7 +6,8 @@
     viewer.play(result)                      # a SimulationResult, with its torques as bars
     viewer.close()                           # or: with rd.viz.Viewer(robot) as viewer: ...
 
-The GUI has a slider per joint, toggles for the frames, the centres of mass (spheres whose volume
+The GUI has a slider per 1-dof joint (a floating base and the other multi-dof joints move with q),
+toggles for the frames, the centres of mass (spheres whose volume
 is proportional to the mass), the inertia ellipsoids (robodyn.viz.scene), the gravity vector and
 the torque bars, and a legend naming the bodies whose inertia is not physical (no ellipsoid).
 """
@@ -26,6 +27,7 @@ import trimesh
 import viser
 import viser.transforms
 
+from .. import _multi_dof
 from .scene import Scene
 
 COM_RGB = (230, 120, 20)
@@ -78,7 +80,7 @@ class Viewer:
         try:
             self._build_scene()
             self._build_gui()
-            self.show(np.zeros(robot.dof) if q is None else q)
+            self.show(robot.neutral() if q is None else q)
         except BaseException:
             self.close()
             raise
@@ -141,9 +143,16 @@ class Viewer:
     def _build_gui(self) -> None:
         gui, robot = self.server.gui, self.robot
         limits, kinds = robot.limits, robot.joint_types
+        # a slider per 1-dof coordinate, on its entry of q; a multi-dof joint keeps the shown pose
+        multi_dof = _multi_dof.coordinates(robot.model)
+        offsets = _multi_dof.configuration_offsets(robot.model)
+        self._slider_entries = np.array([offsets[j] for j in range(robot.dof) if j not in multi_dof], dtype=int)
+        self._q = robot.neutral()
         with gui.add_folder("Joints"):
             self._sliders = []
             for j, name in enumerate(robot.joint_names):
+                if j in multi_dof:
+                    continue
                 lower, upper = _joint_range(limits.lower[j], limits.upper[j], kinds[j])
                 slider = gui.add_slider(name, min=float(lower), max=float(upper), step=(upper - lower) / 1000,
                                         initial_value=float(np.clip(0.0, lower, upper)))
@@ -188,15 +197,15 @@ class Viewer:
 
     def _checked_q(self, q: Any, where: str) -> np.ndarray:
         q = np.asarray(q, dtype=float)
-        if q.shape != (self.robot.dof,):
-            raise ValueError(f"{where}: q must have shape ({self.robot.dof},) for {self.robot.joint_names}, "
-                             f"got {q.shape}")
+        if q.shape != (self.robot.nq,):
+            entries = self.robot.joint_names if self.robot.nq == self.robot.dof else "nq entries (docs/math.md §1.6)"
+            raise ValueError(f"{where}: q must have shape ({self.robot.nq},) for {entries}, got {q.shape}")
         if not np.isfinite(q).all():
             raise ValueError(f"{where}: q must be finite, got {q}")
         return q
 
     def show(self, q: Any) -> None:
-        """Draws the robot at q (N,): pauses a playing motion, moves the sliders. Returns at once;
+        """Draws the robot at q (nq,): pauses a playing motion, moves the sliders. Returns at once;
         the browsers redraw when the messages arrive."""
         q = self._checked_q(q, "Viewer.show")
         if self._playback is not None:
@@ -207,16 +216,18 @@ class Viewer:
         """Moves the body frames to poses (nbodies, 4, 4), the sliders to q, the torque bars to tau."""
         wxyz = viser.transforms.SO3.from_matrix(poses[:, :3, :3]).wxyz
         with self._lock, self.server.atomic():
+            self._q = np.array(q, dtype=float)
             for handle, position, rotation in zip(self._bodies, poses[:, :3, 3], wxyz):
                 handle.position = position
                 handle.wxyz = rotation
-            for slider, value in zip(self._sliders, q):
+            for slider, value in zip(self._sliders, q[self._slider_entries]):
                 slider.value = float(np.clip(value, slider.min, slider.max))
             if tau is not None and self.toggles["Torques"].value:
                 self._torque_panel.content = self._torque_bars(tau)
 
     def _from_sliders(self) -> None:
-        q = np.array([slider.value for slider in self._sliders])
+        q = self._q.copy()
+        q[self._slider_entries] = [slider.value for slider in self._sliders]
         if self._playback is not None:
             self._playback.paused = True
         self._place(self.scene.poses(q), q)
@@ -224,22 +235,25 @@ class Viewer:
     # ---- motions ----
 
     def play(self, t: Any, q: Any = None, speed: float = 1.0, tau: Any = None, loop: bool = True) -> None:
-        """Plays q (T, N) at the times t (T,) on the timeline, `speed` times real time, in a
+        """Plays q (T, nq) at the times t (T,) on the timeline, `speed` times real time, in a
         background thread (returns at once). viewer.play(result) plays a SimulationResult: its
-        positions, and its torques u as bars against the effort limits. tau (T, N): torques to
+        positions, and its torques S^T u as bars against the effort limits. tau (T, N): torques to
         show as bars with any other motion. loop: start again at the end."""
+        robot = self.robot
         if q is None and hasattr(t, "x") and hasattr(t, "u"):
-            t, q, tau = t.t, t.x[:, :self.robot.dof], t.u
+            t, q, tau = t.t, t.x[:, :robot.nq], t.u
+            if tau is not None and tau.shape[1] != robot.dof:
+                tau = tau @ robot.selection_matrix  # the actuated inputs u as joint torques S^T u
         t = np.asarray(t, dtype=float)
         q = np.asarray(q, dtype=float)
-        if t.ndim != 1 or t.size < 1 or q.shape != (t.size, self.robot.dof):
-            raise ValueError(f"Viewer.play: t must be (T,) and q (T, {self.robot.dof}); got t {t.shape} and q {q.shape}")
+        if t.ndim != 1 or t.size < 1 or q.shape != (t.size, robot.nq):
+            raise ValueError(f"Viewer.play: t must be (T,) and q (T, {robot.nq}); got t {t.shape} and q {q.shape}")
         if not (np.isfinite(t).all() and np.isfinite(q).all()) or np.any(np.diff(t) < 0):
             raise ValueError("Viewer.play: t must be finite and non-decreasing, q finite")
         if tau is not None:
             tau = np.asarray(tau, dtype=float)
-            if tau.shape != q.shape:
-                raise ValueError(f"Viewer.play: tau must have q's shape {q.shape}, got {tau.shape}")
+            if tau.shape != (t.size, robot.dof):
+                raise ValueError(f"Viewer.play: tau must have shape (T, N) = {(t.size, robot.dof)}, got {tau.shape}")
         if not (math.isfinite(speed) and speed > 0):
             raise ValueError(f"Viewer.play: speed must be positive, got {speed}")
         self._stop_playback()
