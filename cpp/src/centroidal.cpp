@@ -16,11 +16,18 @@ double robot_mass(const Model& model) {
   return m;
 }
 
-// the bodies' spatial inertias in base coordinates into data.Ic (every body placed), and their sum
+// the bodies' spatial inertias in base coordinates into data.Ic (every body placed; a multi-dof
+// joint's massless sub-bodies need no transform), and their sum
 template <typename S>
 ROBODYN_KERNEL InertiaTpl<S> body_inertias(const Model& model, DataTpl<S>& data) {
+  const bool multi_dof = model.has_multi_dof_joints();
   InertiaTpl<S> total;
-  for (int i = 0; i < model.nbodies(); ++i) total += data.Ic[i] = detail::inertia_in_base(model, data, i);
+  for (int i = 0; i < model.nbodies(); ++i) {
+    if (multi_dof && detail::massless_sub_body(model, i))
+      data.Ic[i] = InertiaTpl<S>();
+    else
+      total += data.Ic[i] = detail::inertia_in_base(model, data, i);
+  }
   return total;
 }
 
