@@ -235,7 +235,8 @@ def print_markdown(rows):
     print("\n| robot | dof | " + " | ".join(ALGORITHMS) + " |")
     print("|---|---:|" + "---:|" * len(ALGORITHMS))
     for robot, dof in robots:
-        print(f"| {robot} | {dof} | " + " | ".join(f"{ratio[(robot, a)]:.2f}" for a in ALGORITHMS) + " |")
+        cells = (f"{ratio[(robot, a)]:.2f}" if (robot, a) in ratio else "-" for a in ALGORITHMS)  # rk4: fixed bases
+        print(f"| {robot} | {dof} | " + " | ".join(cells) + " |")
 
 
 # ---- scaling with N on the random chains ----------------------------------------------------

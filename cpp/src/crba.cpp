@@ -207,7 +207,7 @@ ROBODYN_KERNEL void carry_down(const Model& model, const DataTpl<S>& data, int i
 template <bool MultiDof, typename S>
 void tree_crba(const Model& model, DataTpl<S>& data, MatrixX<S>& M) {
   const int n = model.nbodies();
-  M.setZero();  // entries of bodies on different branches stay zero
+  if (!data.serial) M.setZero();  // entries of bodies on different branches stay zero (a chain has none)
   for (int i = n - 1; i >= 0; --i) {
     if (MultiDof && detail::massless_sub_body(model, i)) continue;
     const bool sub_body = MultiDof && detail::ends_multi_dof(model, i);  // a multi-dof joint's last
