@@ -73,8 +73,10 @@ std::vector<CrbaFrame> crba_frames(const Model& model) {
     // the placement these parameters define, for the general code
     b.X_tree.E = rotation_z(Eigen::Vector2d(b.c_theta, b.s_theta)).transpose() * rotation_x(b.c_alpha, b.s_alpha);
   }
+  // a sub-body's S, a unit vector in its joint's last sub-body's frame: the index of its 1
   for (int c = 0; c < n; ++c)
-    if (model.configuration[c] != JointConfiguration::Scalar) model.joint_motion[c].cwiseAbs().maxCoeff(&frames[c].motion_axis);
+    if (model.configuration[c] != JointConfiguration::Scalar)
+      model.joint_motion[c].cwiseAbs().maxCoeff(&frames[c].motion_axis);
   return frames;
 }
 

@@ -7,9 +7,9 @@
     viewer.close()                           # or: with rd.viz.Viewer(robot) as viewer: ...
 
 The GUI has a slider per 1-dof joint (a floating base and the other multi-dof joints move with q),
-toggles for the frames, the centres of mass (spheres whose volume
-is proportional to the mass), the inertia ellipsoids (robodyn.viz.scene), the gravity vector and
-the torque bars, and a legend naming the bodies whose inertia is not physical (no ellipsoid).
+toggles for the frames, the centres of mass (spheres whose volume is proportional to the mass), the
+inertia ellipsoids (robodyn.viz.scene), the gravity vector and the torque bars, and a legend naming
+the bodies whose inertia is not physical (no ellipsoid).
 """
 
 from __future__ import annotations
